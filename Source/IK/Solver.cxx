@@ -179,6 +179,8 @@ void levelIncrement(const Eigen::MatrixXd& J,
                     const Eigen::VectorXd& e,
                     NullSpace& P,
                     const SolverOptions& o,
+                    double errorScale,
+                    double goalDistance,
                     Eigen::VectorXd& delta,
                     bool project,
                     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>& eig)
@@ -203,13 +205,18 @@ void levelIncrement(const Eigen::MatrixXd& J,
   const Eigen::VectorXd Ue = U.transpose() * e;
   Eigen::VectorXd coef = Eigen::VectorXd::Zero(s2.size());
   Eigen::Index rank = 0;
+  // The damping fades with the level's own error (as in Levenberg-Marquardt with error-based
+  // damping, Sugihara 2011): far from the goal it keeps the steps bounded near singular
+  // values; close to it, where the step is small anyway, it no longer slows convergence down.
+  const double fade = errorScale > 0 ? std::min(1.0, goalDistance / errorScale) : 1.0;
   for (Eigen::Index k = 0; k < s2.size(); ++k) {
     const double sigma = std::sqrt(std::max(0.0, s2[k]));
     if (sigma < o.rankTolerance)
       continue;
     const double eps = o.dampingThreshold;
     const double lambda2 =
-      sigma < eps ? o.maxDamping * o.maxDamping * (1.0 - (sigma / eps) * (sigma / eps)) : 0.0;
+      sigma < eps ? fade * o.maxDamping * o.maxDamping * (1.0 - (sigma / eps) * (sigma / eps))
+                  : 0.0;
     coef[k] = Ue[k] / (s2[k] + lambda2);
     ++rank;
   }
@@ -272,7 +279,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     byLevel[t.level].push_back(&t);
   std::vector<Eigen::MatrixXd> J;
   std::vector<Eigen::VectorXd> dx;
-  std::vector<char> identity; ///< the level is one posture task on every active DOF, in order
+  std::vector<char> identity;   ///< the level is one posture task on every active DOF, in order
+  std::vector<double> goalNorm; ///< |dx| of the level before solve()'s scalings
   Eigen::MatrixXd Jt;
   Eigen::VectorXd dxt;
   for (const auto& [level, tasks] : byLevel) {
@@ -282,14 +290,17 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     Eigen::MatrixXd Jl(rows, na);
     Eigen::VectorXd dl(rows);
     int r = 0;
+    double goal2 = 0.0;
     for (const Task* t : tasks) {
       t->evaluate(model_, data_, Jt, dxt);
+      goal2 += dxt.squaredNorm();
       gather(Jt, Jl.middleRows(r, t->rows()));
-      dl.segment(r, t->rows()) = taskScale_ * dxt;
+      dl.segment(r, t->rows()) = taskScale_ * (t->optional ? optionalScale_ : 1.0) * dxt;
       r += t->rows();
     }
     J.push_back(std::move(Jl));
     dx.push_back(std::move(dl));
+    goalNorm.push_back(std::sqrt(goal2));
     identity.push_back(tasks.size() == 1 && tasks[0]->type == TaskType::Posture &&
                        tasks[0]->weight == 1.0 && tasks[0]->dofs == act);
   }
@@ -423,9 +434,19 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     inSet[w] = 1;
     insertRow(rows[w], P, dq, options_.rankTolerance);
   }
+  const double errorScale = inSolve_ ? options_.dampingErrorScale : 0.0;
   for (size_t l = 0; l < J.size(); ++l) {
     for (;;) {
-      levelIncrement(J[l], identity[l], dx[l] - J[l] * dq, P, options_, delta, false, eig);
+      levelIncrement(J[l],
+                     identity[l],
+                     dx[l] - J[l] * dq,
+                     P,
+                     options_,
+                     errorScale,
+                     goalNorm[l],
+                     delta,
+                     false,
+                     eig);
       candidate = dq + delta;
       const size_t w = mostViolated(candidate);
       if (w == rows.size() || rep.activeSetLoops >= options_.maxActiveSetLoops)
@@ -436,7 +457,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       // all the same and the next violated row is tried.
       insertRow(rows[w], P, dq, options_.rankTolerance);
     }
-    levelIncrement(J[l], identity[l], dx[l] - J[l] * dq, P, options_, delta, true, eig);
+    levelIncrement(
+      J[l], identity[l], dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta, true, eig);
     dq += delta;
   }
   for (size_t i = 0; i < rows.size(); ++i)
@@ -643,7 +665,33 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
         return false;
     return true;
   };
+  auto topExcess = [&](const SolveReport& r) {
+    double e = 0.0;
+    for (size_t i = 0; i < r.tasks.size(); ++i)
+      if (!pb.tasks[i].optional && pb.tasks[i].level == topLevel)
+        e += std::max(0.0, r.tasks[i].residual - pb.tasks[i].tolerance);
+    return e;
+  };
+  std::vector<double> excess; // of the accepted iterations, while the top level was never met
+  bool topWasMet = false;
+  // What the linearization promises the top level for the next step: its tasks' clamped steps.
+  auto topResidual = [&](const SolveReport& r) {
+    double e = 0.0;
+    for (size_t i = 0; i < r.tasks.size(); ++i)
+      if (!pb.tasks[i].optional && pb.tasks[i].level == topLevel)
+        e += r.tasks[i].residual;
+    return e;
+  };
+  auto topPromise = [&](const SolveReport& r) {
+    double e = 0.0;
+    for (size_t i = 0; i < r.tasks.size(); ++i)
+      if (!pb.tasks[i].optional && pb.tasks[i].level == topLevel)
+        e += std::min(pb.tasks[i].gain * r.tasks[i].residual, pb.tasks[i].maxStep);
+    return e * taskScale_;
+  };
   taskScale_ = 1.0;
+  optionalScale_ = 1.0;
+  inSolve_ = true;
   rep = evaluate(pb, q);
   double current = merit(pb, rep);
   int it = 0;
@@ -653,6 +701,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
       break;
     }
     const Eigen::VectorXd before = q;
+    const double topBefore = topResidual(rep), promised = topPromise(rep);
     last = step(pb, q, options_.dt);
     if (!last.feasible) {
       reason = StopReason::Infeasible;
@@ -665,12 +714,39 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     if (next > current && taskScale_ > options_.minTaskScale) {
       q = before; // worse: take the step back and ask the tasks for less
       taskScale_ *= 0.5;
+      optionalScale_ *= 0.5;
       rep = evaluate(pb, q);
       continue;
     }
     current = next;
     taskScale_ = std::min(1.0, taskScale_ * 1.5);
+    // The optional tasks move the body in the top level's null space, to first order only:
+    // large null-space steps cost the top level second-order errors that it then chases. When
+    // the top level got less than half of what its linearization promised, the optional tasks
+    // are asked for less; when it got it, for more again.
+    if (options_.optionalTaskDamping) {
+      if (topBefore - topResidual(rep) < 0.5 * promised)
+        optionalScale_ *= 0.5;
+      else
+        optionalScale_ = std::min(1.0, optionalScale_ * 1.5);
+    }
     const bool patient = !topMet(rep);
+    // Only a top level that was never met is extrapolated (an unreachable target); one that a
+    // lower level drags slightly off again is left to the stall rule.
+    topWasMet = topWasMet || !patient;
+    if (!topWasMet && options_.projectedProgressFactor > 0) {
+      excess.push_back(topExcess(rep));
+      const size_t K = static_cast<size_t>(std::max(1, options_.stallIterations));
+      if (excess.size() > K) {
+        const double rate = (excess[excess.size() - 1 - K] - excess.back()) / double(K);
+        const double left = double(options_.maxIterations - (it + 1));
+        if (excess.back() > options_.projectedProgressFactor * std::max(0.0, rate) * left) {
+          reason = StopReason::Stalled;
+          ++it;
+          break;
+        }
+      }
+    }
     if (current <
         best * (1.0 - (patient ? options_.progressTolerance : options_.lowerLevelProgress))) {
       best = current;
@@ -696,6 +772,8 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     rep = evaluate(pb, q);
   }
   taskScale_ = 1.0;
+  optionalScale_ = 1.0;
+  inSolve_ = false;
   SolveReport out = rep;
   out.reason = reason;
   out.iterations = it;

@@ -40,8 +40,12 @@ struct SolverOptions
 {
   double dampingThreshold = 0.05; ///< singular value below which damping starts
   double maxDamping = 0.1;        ///< damping at a zero singular value
-  double rankTolerance = 1e-9;    ///< singular values below this are rank deficiency
-  double maxJointStep = 0.5;      ///< largest change of one DOF per iteration (rad or m)
+  /// The damping is scaled by min(1, |e| / dampingErrorScale), e the level's wanted change
+  /// (m or rad): it fades as the level nears its goal. 0: constant damping. solve() only:
+  /// step(dt) keeps the constant damping (its explicit-time steps are small already).
+  double dampingErrorScale = 0.05;
+  double rankTolerance = 1e-9; ///< singular values below this are rank deficiency
+  double maxJointStep = 0.5;   ///< largest change of one DOF per iteration (rad or m)
   double maxJointSpeed = std::numeric_limits<double>::infinity(); ///< rad/s, applies in step(dt)
   double constraintTolerance = 1e-9; ///< violation of a linearized constraint that counts
   int maxIterations = 300;           ///< solve(): iteration cap
@@ -56,6 +60,18 @@ struct SolverOptions
   /// improvement of lowerLevelProgress: reach queries are about the hand, and a lower level
   /// that only creeps costs time. Set them to stallIterations / progressTolerance to minimize
   /// the lower levels as far as they go.
+  /// solve(): while the highest required level is not met, its excess residual (residual
+  /// minus tolerance, summed over its tasks) is extrapolated at its mean rate of decrease over
+  /// the last stallIterations accepted iterations; when even that rate, kept up for every
+  /// iteration left before the cap (times this factor), could not meet it, the solve stops as
+  /// Stalled. Convergence near a reach boundary slows down, so the linear extrapolation is
+  /// optimistic: the stop only ends early what the iteration cap would have ended short of the
+  /// goal anyway. 0 disables.
+  double projectedProgressFactor = 1.0;
+  /// solve(): when a step gives the highest required level less than half of what its
+  /// linearization promised, the optional tasks' steps are halved (and grow back by 1.5 after
+  /// a step that gave it): their null-space motion costs the top level second-order errors.
+  bool optionalTaskDamping = true;
   int lowerLevelPatience = 4;
   double lowerLevelProgress = 1e-2;
   double dt = 0.01; ///< solve(): simulated time per iteration (s)
@@ -163,7 +179,9 @@ private:
   SolverOptions options_;
   Data data_;
   double time_ = 0.0;
-  double taskScale_ = 1.0; ///< multiplies every task's dx (solve()'s trust region)
+  double taskScale_ = 1.0;     ///< multiplies every task's dx (solve()'s trust region)
+  double optionalScale_ = 1.0; ///< multiplies the optional tasks' dx (solve())
+  bool inSolve_ = false;       ///< step() is called by solve()
 };
 
 /// True when p lies inside the convex polygon shrunk by margin (any vertex order).

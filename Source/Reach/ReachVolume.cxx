@@ -84,6 +84,8 @@ void checkReachOptions(const ReachVolumeOptions& o, const Model& model)
   need(o.maxIterations >= 1 && o.maxIterations <= 100000,
        "IK iteration cap must be in [1, 100000]");
   need(o.stallIterations >= 1 && o.stallIterations <= 1000, "IK stall window must be in [1, 1000]");
+  need(std::isfinite(o.projectedProgress) && o.projectedProgress >= 0,
+       "IK projected-progress factor must be finite and >= 0");
   need(o.restarts >= 0 && o.restarts <= 100, "IK restarts must be in [0, 100]");
 }
 
@@ -208,6 +210,7 @@ ReachVolume buildReachVolume(const Model& model,
       solver.options().restarts = opt.restarts;
       solver.options().maxIterations = opt.maxIterations;
       solver.options().stallIterations = opt.stallIterations;
+      solver.options().projectedProgressFactor = opt.projectedProgress;
       Data scratch(model);
       for (size_t i; (i = next.fetch_add(1)) < pending.size();) {
         ReachCorner& c = vol.corners[static_cast<size_t>(pending[i])];
@@ -222,6 +225,7 @@ ReachVolume buildReachVolume(const Model& model,
         c.queried = true;
         c.reached = r.reached;
         c.positionError = r.positionError;
+        c.iterations = r.solve.iterations;
         c.posture = r.posture;
         if (!c.reached || opt.hold <= 0)
           continue;

@@ -26,18 +26,19 @@ namespace fik {
 
 struct ReachVolumeOptions
 {
-  Eigen::AlignedBox3d bounds; ///< the root cube (m); empty: sized from the body and chain
-  int minDepth = 2;           ///< levels split whatever their corners say
-  int maxDepth = 5;           ///< finest level (the lattice has 2^maxDepth cells per side)
-  double tolerance = 0.005;   ///< m, reach tolerance
-  double load = 0.0;          ///< kg held in the reaching hand during the hold
-  double hold = 60.0;         ///< s of holding each reached posture (0: no annotation)
-  bool adaptiveHold = false;  ///< let the posture adapt during the hold (fatigue minimization)
-  double tonus = 0.5;         ///< for the adaptive hold
-  int threads = 0;            ///< 0: all cores
-  int restarts = 0;           ///< IK restarts per corner (see SolverOptions::restarts)
-  int maxIterations = 100;    ///< IK iteration cap per corner
-  int stallIterations = 6;    ///< IK stall window per corner (see SolverOptions)
+  Eigen::AlignedBox3d bounds;     ///< the root cube (m); empty: sized from the body and chain
+  int minDepth = 2;               ///< levels split whatever their corners say
+  int maxDepth = 5;               ///< finest level (the lattice has 2^maxDepth cells per side)
+  double tolerance = 0.005;       ///< m, reach tolerance
+  double load = 0.0;              ///< kg held in the reaching hand during the hold
+  double hold = 60.0;             ///< s of holding each reached posture (0: no annotation)
+  bool adaptiveHold = false;      ///< let the posture adapt during the hold (fatigue minimization)
+  double tonus = 0.5;             ///< for the adaptive hold
+  int threads = 0;                ///< 0: all cores
+  int restarts = 0;               ///< IK restarts per corner (see SolverOptions::restarts)
+  int maxIterations = 100;        ///< IK iteration cap per corner
+  int stallIterations = 6;        ///< IK stall window per corner (see SolverOptions)
+  double projectedProgress = 1.0; ///< see SolverOptions::projectedProgressFactor (0: off)
   /// false (default): a corner's query ends when the hand is there, the gaze need not have
   /// converged (it still turns the head meanwhile).
   bool gazeRequired = false;
@@ -62,6 +63,7 @@ struct ReachCorner
   double endurance = std::numeric_limits<double>::quiet_NaN(); ///< s, weakest half-joint
   int weakest = -1;                                            ///< its index
   bool queried = false; ///< false: decided without IK (below the floor)
+  int iterations = 0;   ///< IK iterations its query took (all attempts)
 };
 
 struct ReachLeaf

@@ -2,12 +2,15 @@
 // strategy of the default human, right hand, with fatigue annotation (2 kg held 60 s), at the
 // depths given on the command line (default 5 6), on 1 thread and on all cores.
 //
-// Usage: fatigueik_bench_reach [depth ...] [--chain NAME]
+// Usage: fatigueik_bench_reach [depth ...] [--chain NAME] [--threads N] [--stats]
+//   --threads N: only that thread count (default: 1 and all cores)
+//   --stats:     where the IK iterations go (reached / unreached corners)
 #include "Body/DefaultHuman.h"
 #include "Reach/ReachVolume.h"
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,10 +31,16 @@ int main(int argc, char** argv)
 {
   std::vector<int> depths;
   std::string chain = "whole-body";
+  int onlyThreads = 0;
+  bool stats = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--chain" && i + 1 < argc)
       chain = argv[++i];
+    else if (a == "--threads" && i + 1 < argc)
+      onlyThreads = std::atoi(argv[++i]);
+    else if (a == "--stats")
+      stats = true;
     else if (a == "-h" || a == "--help") {
       std::printf("usage: %s [depth ...] [--chain arm|upper-body|whole-body]\n", argv[0]);
       return 0;
@@ -58,7 +67,10 @@ int main(int argc, char** argv)
               "reach_m3");
   for (int d : depths) {
     double wall1 = 0;
-    for (int threads : { 1, cores }) {
+    std::vector<int> counts = { 1, cores };
+    if (onlyThreads > 0)
+      counts = { onlyThreads };
+    for (int threads : counts) {
       if (threads == cores && cores == 1 && wall1 > 0)
         break;
       fik::ReachVolumeOptions o;
@@ -81,6 +93,31 @@ int main(int argc, char** argv)
                   grid,
                   v.volume(2));
       std::fflush(stdout);
+      if (stats) {
+        // Iterations of reached and of unreached corners: which ones cost the time.
+        for (bool reached : { true, false }) {
+          std::vector<int> it;
+          for (const fik::ReachCorner& c : v.corners)
+            if (c.queried && c.reached == reached)
+              it.push_back(c.iterations);
+          std::sort(it.begin(), it.end());
+          long sum = 0;
+          for (int i : it)
+            sum += i;
+          const auto pct = [&](double p) {
+            return it.empty() ? 0 : it[static_cast<size_t>(p * double(it.size() - 1))];
+          };
+          std::printf("      %-9s corners %6zu  iterations: total %8ld mean %6.1f median %4d "
+                      "p90 %4d max %4d\n",
+                      reached ? "reached" : "unreached",
+                      it.size(),
+                      sum,
+                      it.empty() ? 0.0 : double(sum) / double(it.size()),
+                      pct(0.5),
+                      pct(0.9),
+                      it.empty() ? 0 : it.back());
+        }
+      }
     }
   }
   return 0;

@@ -100,8 +100,12 @@ TEST_CASE("a higher level is unaffected by a conflicting lower one, which is min
     // Minimize the lower level as far as it goes (the defaults stop earlier, for speed).
     solver.options().lowerLevelPatience = solver.options().stallIterations;
     solver.options().lowerLevelProgress = solver.options().progressTolerance;
-    Eigen::VectorXd qa = m.restPosture(), qb = m.restPosture();
+    // The lower level is minimized from the higher level's own solution, so the two
+    // solutions lie on the same self-motion manifold (started elsewhere, the lower level could
+    // settle in another local minimum, better or worse than qa's).
+    Eigen::VectorXd qa = m.restPosture();
     const SolveReport ra = solver.solve(alone, qa);
+    Eigen::VectorXd qb = qa;
     const SolveReport rb = solver.solve(both, qb);
     CAPTURE(trial, toString(rb.reason));
     CHECK(ra.tasks[0].residual < 1e-4);
