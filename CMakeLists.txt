@@ -77,10 +77,15 @@ if(FATIGUEIK_BUILD_VTK)
     LIBRARY_DESTINATION ${CMAKE_INSTALL_LIBDIR}
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF)
-  # The package's __init__.py, beside the compiled module in the build tree.
+  # The package's __init__.py, beside the compiled module in the build tree (it knows the
+  # source tree's data) and in the install (it finds PREFIX/share/fatigueik beside itself).
+  set(FATIGUEIK_PYTHON_BUILD_DATA ${FATIGUEIK_DATA_DIR})
   configure_file(Filters/Python/__init__.py
-    ${CMAKE_BINARY_DIR}/${FATIGUEIK_PYTHON_DESTINATION}/fatigueik/__init__.py COPYONLY)
-  install(FILES Filters/Python/__init__.py
+    ${CMAKE_BINARY_DIR}/${FATIGUEIK_PYTHON_DESTINATION}/fatigueik/__init__.py @ONLY)
+  set(FATIGUEIK_PYTHON_BUILD_DATA "")
+  configure_file(Filters/Python/__init__.py
+    ${CMAKE_BINARY_DIR}/CMakeFiles/python-install/__init__.py @ONLY)
+  install(FILES ${CMAKE_BINARY_DIR}/CMakeFiles/python-install/__init__.py
     DESTINATION ${FATIGUEIK_PYTHON_DESTINATION}/fatigueik)
   set(FATIGUEIK_PYTHONPATH ${CMAKE_BINARY_DIR}/${FATIGUEIK_PYTHON_DESTINATION})
 
@@ -95,3 +100,18 @@ endif()
 # The shipped data (models, strategies, scenarios) for the installed CLI and filters.
 install(DIRECTORY Data/Models Data/Strategies Data/Scenarios
   DESTINATION ${CMAKE_INSTALL_DATADIR}/fatigueik)
+
+# find_package(FatigueIK): FatigueIKConfig.cmake beside the exported targets (FatigueIK::Core
+# from Source/, FatigueIK::Filters from vtk_module_build) in lib/cmake/FatigueIK.
+include(CMakePackageConfigHelpers)
+set(FATIGUEIK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/FatigueIK)
+set(FATIGUEIK_INSTALL_DATA ${CMAKE_INSTALL_DATADIR}/fatigueik)
+configure_package_config_file(CMake/FatigueIKConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/CMakeFiles/FatigueIKConfig.cmake
+  INSTALL_DESTINATION ${FATIGUEIK_CMAKE_DIR}
+  PATH_VARS FATIGUEIK_INSTALL_DATA)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/CMakeFiles/FatigueIKConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/CMakeFiles/FatigueIKConfig.cmake
+  ${CMAKE_BINARY_DIR}/CMakeFiles/FatigueIKConfigVersion.cmake
+  DESTINATION ${FATIGUEIK_CMAKE_DIR})

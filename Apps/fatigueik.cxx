@@ -29,6 +29,7 @@
 #include <boost/program_options.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -361,6 +362,7 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
             { "tasks", tasks },
             { "target_m", { goal.x(), goal.y(), goal.z() } },
             { "strategy", st.name },
+            { "strategy_file", st.source },
             { "chain", chain },
             { "hand", hand },
             { "tolerance_m", tolerance },
@@ -1076,6 +1078,14 @@ int main(int argc, char** argv)
     std::cerr << "fatigueik: unknown subcommand '" << name << "'\n\n";
     printHelp(std::cerr);
     return 2;
+  }
+  // An installed fatigueik uses the data installed beside it (PREFIX/bin/../share/fatigueik),
+  // wherever the prefix was moved or copied to; FATIGUEIK_DATA, when set, still decides.
+  const char* dataEnv = std::getenv("FATIGUEIK_DATA");
+  if (!dataEnv || !*dataEnv) {
+    const std::string installed = fik::dataDirBesideExecutable();
+    if (!installed.empty())
+      setenv("FATIGUEIK_DATA", installed.c_str(), 1);
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {

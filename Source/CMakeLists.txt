@@ -28,7 +28,14 @@ target_compile_definitions(FatigueIKCore PUBLIC _USE_MATH_DEFINES)
 # install tree; the FATIGUEIK_DATA environment variable overrides both.
 set_source_files_properties(IK/Strategy.cxx PROPERTIES COMPILE_DEFINITIONS
   "FATIGUEIK_DATA_DIR=\"${FATIGUEIK_DATA_DIR}\";FATIGUEIK_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/fatigueik\"")
-set_target_properties(FatigueIKCore PROPERTIES OUTPUT_NAME fatigueik_core)
+# An installed program finds the data relative to itself (bin/ -> share/fatigueik), wherever
+# the prefix was moved (fik::dataDirBesideExecutable).
+file(RELATIVE_PATH fatigueik_bin_to_data ${CMAKE_INSTALL_FULL_BINDIR}
+  ${CMAKE_INSTALL_FULL_DATADIR}/fatigueik)
+set_source_files_properties(Common/Files.cxx PROPERTIES COMPILE_DEFINITIONS
+  "FATIGUEIK_BIN_TO_DATA=\"${fatigueik_bin_to_data}\"")
+# Exported (install and build tree) as FatigueIK::Core, like its alias here.
+set_target_properties(FatigueIKCore PROPERTIES OUTPUT_NAME fatigueik_core EXPORT_NAME Core)
 
 install(TARGETS FatigueIKCore EXPORT FatigueIKCoreTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

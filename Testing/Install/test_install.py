@@ -1,0 +1,140 @@
+"""An install used as a user would: the Python package imported from the prefix, and the CLI
+of a copy of the prefix moved elsewhere. FATIGUEIK_DATA is unset (ctest unsets it): both must
+find the data installed beside them."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+PREFIX = os.environ["FATIGUEIK_PREFIX"]
+MOVED = os.environ["FATIGUEIK_MOVED"]
+BUILD = os.environ["FATIGUEIK_BUILD"]
+SITE = os.path.join(PREFIX, "lib", "python3", "dist-packages")
+
+PIPELINE = r'''
+import json, os, sys
+import fatigueik
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+from vtkmodules.vtkFiltersCore import vtkThreshold
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader, vtkXMLUnstructuredGridWriter
+
+rv = fatigueik.vtkReachVolume()
+rv.SetChain("arm")
+rv.SetMaximumDepth(3)
+rv.SetLoad(2.0)
+rv.SetHoldTime(60)
+th = vtkThreshold()
+th.SetInputConnection(rv.GetOutputPort())
+th.SetInputArrayToProcess(0, 0, 0, 0, "Fatigue")
+th.SetLowerThreshold(0.0)
+th.SetUpperThreshold(1.0)
+w = vtkXMLUnstructuredGridWriter()
+w.SetInputConnection(th.GetOutputPort())
+w.SetFileName(sys.argv[1])
+w.Write()
+r = vtkXMLUnstructuredGridReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+sim = fatigueik.vtkFatigueSimulation()
+sim.SetScenarioFile(os.path.join(fatigueik.data_dir(), "Scenarios", "arm-hold.json"))
+sim.SetDuration(20)
+sim.UpdateInformation()
+steps = sim.GetOutputInformation(0).Length(SDDP.TIME_STEPS())
+sim.UpdateTimeStep(20)
+print(json.dumps({
+    "module": fatigueik.__file__,
+    "library": sys.modules["fatigueik.FatigueIKFilters"].__file__,
+    "data_dir": fatigueik.data_dir(),
+    "env_data": os.environ.get("FATIGUEIK_DATA"),
+    "volume_cells": rv.GetOutput().GetNumberOfCells(),
+    "threshold_cells": th.GetOutput().GetNumberOfCells(),
+    "read_cells": r.GetOutput().GetNumberOfCells(),
+    "read_arrays": [r.GetOutput().GetPointData().GetArrayName(i)
+                    for i in range(r.GetOutput().GetPointData().GetNumberOfArrays())],
+    "time_steps": steps,
+    "final_time": sim.GetOutput().GetFieldData().GetArray("Time_s").GetValue(0),
+}))
+'''
+
+
+def clean_env(**extra):
+    env = {k: v for k, v in os.environ.items() if k not in ("FATIGUEIK_DATA", "PYTHONPATH")}
+    env.update(extra)
+    return env
+
+
+def under(path, folder):
+    return os.path.realpath(path).startswith(os.path.realpath(folder) + os.sep)
+
+
+class InstalledPython(unittest.TestCase):
+    def test_import_from_prefix_and_pipeline(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "fatigue.vtu")
+            p = subprocess.run([sys.executable, "-c", PIPELINE, out], cwd=d,
+                               env=clean_env(PYTHONPATH=SITE), capture_output=True, text=True,
+                               timeout=120)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            j = json.loads(p.stdout.strip().splitlines()[-1])
+            self.assertFalse(os.path.exists(out + ".tmp-fatigueik"))
+        self.assertTrue(under(j["module"], SITE), j["module"])
+        self.assertTrue(under(j["library"], SITE), j["library"])
+        data = os.path.join(PREFIX, "share", "fatigueik")
+        self.assertEqual(os.path.realpath(j["data_dir"]), os.path.realpath(data))
+        self.assertEqual(os.path.realpath(j["env_data"]), os.path.realpath(data))
+        self.assertGreater(j["volume_cells"], 50)
+        self.assertGreater(j["threshold_cells"], 0)
+        self.assertLess(j["threshold_cells"], j["volume_cells"])
+        self.assertEqual(j["read_cells"], j["threshold_cells"])
+        for name in ("Reachable", "Fatigue", "EnduranceTime_s", "WeakestHalfJoint",
+                     "JointAngles_deg"):
+            self.assertIn(name, j["read_arrays"])
+        self.assertGreater(j["time_steps"], 2)
+        self.assertAlmostEqual(j["final_time"], 20.0)
+
+
+class RelocatedCli(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        shutil.rmtree(MOVED, ignore_errors=True)
+        shutil.copytree(PREFIX, MOVED, symlinks=True)
+        cls.exe = os.path.join(MOVED, "bin", "fatigueik")
+
+    def run_cli(self, *args, env=None):
+        return subprocess.run([self.exe, *args], env=env or clean_env(), capture_output=True,
+                              text=True, timeout=60)
+
+    def test_libraries_come_from_the_moved_prefix(self):
+        p = subprocess.run(["ldd", self.exe], capture_output=True, text=True)
+        libs = [l for l in p.stdout.splitlines() if "fatigueik_core" in l or "FatigueIKFilters" in l]
+        self.assertEqual(len(libs), 2, p.stdout)
+        for l in libs:
+            self.assertIn(os.path.realpath(MOVED), os.path.realpath(l.split("=>")[1].split()[0]))
+
+    def test_solve_uses_the_data_beside_the_program(self):
+        p = self.run_cli("solve", "--target", "0.4,1.2,0.3", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        j = json.loads(p.stdout)
+        self.assertTrue(j["reached"])
+        self.assertLess(j["position_error_m"], 0.005)
+        self.assertTrue(under(j["strategy_file"], os.path.join(MOVED, "share", "fatigueik")),
+                        j["strategy_file"])
+
+    def test_other_strategies_and_an_explicit_data_folder(self):
+        p = self.run_cli("solve", "--target", "0.4,0.3,0.25", "--strategy", "crouch", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(under(json.loads(p.stdout)["strategy_file"], MOVED))
+        # FATIGUEIK_DATA still decides: a folder without the data is a clear error, exit 1.
+        with tempfile.TemporaryDirectory() as d:
+            p = self.run_cli("solve", "--target", "0.4,1.2,0.3", "--json",
+                             env=clean_env(FATIGUEIK_DATA=d))
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("direct.json", p.stderr)
+        self.assertEqual(p.stdout, "")
+
+
+if __name__ == "__main__":
+    unittest.main()
