@@ -97,8 +97,9 @@ if(FATIGUEIK_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()
 
-# The shipped data (models, strategies, scenarios) for the installed CLI and filters.
-install(DIRECTORY Data/Models Data/Strategies Data/Scenarios
+# The shipped data (models, strategies, scenarios) for the installed CLI and filters, and the
+# ParaView view script.
+install(DIRECTORY Data/Models Data/Strategies Data/Scenarios Data/ParaView
   DESTINATION ${CMAKE_INSTALL_DATADIR}/fatigueik)
 
 # find_package(FatigueIK): FatigueIKConfig.cmake beside the exported targets (FatigueIK::Core

@@ -17,6 +17,7 @@ build=${BUILD_DIR:-$top/build}
 
 packages=(cmake g++ make pkg-config libvtk9-dev libeigen3-dev libboost-program-options-dev
   catch2 nlohmann-json3-dev libtbb-dev libbenchmark-dev libpython3-dev xvfb xauth)
+packages+=(paraview doxygen)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,7 +10,7 @@ if(NOT rc EQUAL 0)
 endif()
 foreach(f bin/fatigueik lib/cmake/FatigueIK/FatigueIKConfig.cmake
     lib/cmake/FatigueIK/FatigueIKConfigVersion.cmake lib/python3/dist-packages/fatigueik/__init__.py
-    share/fatigueik/Strategies/direct.json
+    share/fatigueik/Strategies/direct.json share/fatigueik/ParaView/reach_view.py
     include/fatigueik/IK/Strategy.h include/fatigueik/vtk/vtkReachVolume.h)
   if(NOT EXISTS "${PREFIX}/${f}")
     message(FATAL_ERROR "the install lacks ${f}")

@@ -1,0 +1,101 @@
+"""FatigueIK reach volume in ParaView: a ready-made view of a `fatigueik reach` output.
+
+    pvbatch reach_view.py [--reach out/reach.vtu] [--posture out/standing.vtp]
+                          [--fatigue-min MF] [--screenshot reach_view.png] [--size 960x720]
+
+(Debian: ParaView's Python modules come with python3-paraview; the FatigueIK build unpacks
+them into its build tree, see Documentation/UserGuide.md.) In the ParaView application:
+View > Python Shell > Run Script, with out/reach.vtu and out/standing.vtp (the outputs of
+`bash Scripts/build.sh run`) in the current folder.
+
+The view: the reachable part of the volume (Threshold on Reachable = 1, cells all of whose
+corners were reached) as a translucent shell, the tiring part (Threshold on Fatigue >=
+--fatigue-min; default: 60 % of the way up the volume's Fatigue range) opaque, both coloured
+by Fatigue with a scalar bar, and the body's posture as tubes.
+"""
+import argparse
+import os
+import sys
+
+from paraview.simple import (ColorBy, GetActiveViewOrCreate, GetColorTransferFunction,
+                             GetScalarBar, Render, ResetCamera, SaveScreenshot, Show,
+                             Threshold, Tube, XMLPolyDataReader, XMLUnstructuredGridReader)
+
+parser = argparse.ArgumentParser(description="a ParaView view of a FatigueIK reach volume")
+parser.add_argument("--reach", default=os.path.join("out", "reach.vtu"))
+parser.add_argument("--posture", default=os.path.join("out", "standing.vtp"))
+parser.add_argument("--fatigue-min", type=float, default=None)
+parser.add_argument("--screenshot", default=None)
+parser.add_argument("--size", default="960x720")
+args = parser.parse_args([a for a in sys.argv[1:] if a])  # the GUI passes no arguments
+
+if not os.path.isfile(args.reach):
+    sys.exit(f"reach_view.py: no reach volume '{args.reach}' (fatigueik reach -o FILE.vtu)")
+reach = XMLUnstructuredGridReader(registrationName="reach volume", FileName=[args.reach])
+reach.UpdatePipeline()
+if "Fatigue" not in reach.PointData.keys() or "Reachable" not in reach.PointData.keys():
+    sys.exit(f"reach_view.py: '{args.reach}' has no Fatigue and Reachable point arrays "
+             "(is it a fatigueik reach volume?)")
+low, high = reach.PointData["Fatigue"].GetRange()
+fatigue_min = args.fatigue_min if args.fatigue_min is not None else low + 0.6 * (high - low)
+
+view = GetActiveViewOrCreate("RenderView")
+view.Background = [1, 1, 1]
+try:  # ParaView 5.10+: the background is the palette's unless told otherwise
+    view.UseColorPaletteForBackground = 0
+except AttributeError:
+    pass
+view.OrientationAxesVisibility = 1
+
+
+reachable = Threshold(registrationName="reachable", Input=reach)
+reachable.Scalars = ["POINTS", "Reachable"]
+reachable.LowerThreshold = 1
+reachable.UpperThreshold = 1
+shell = Show(reachable, view)
+ColorBy(shell, ("POINTS", "Fatigue"))
+shell.Opacity = 0.3
+
+tiring = Threshold(registrationName=f"Fatigue >= {fatigue_min:.2f}", Input=reach)
+tiring.Scalars = ["POINTS", "Fatigue"]
+tiring.LowerThreshold = fatigue_min
+tiring.UpperThreshold = 1.0
+core = Show(tiring, view)
+ColorBy(core, ("POINTS", "Fatigue"))
+# One colour map for both, over the whole volume's Fatigue range (ColorBy would fit it to
+# the tiring part alone).
+lut = GetColorTransferFunction("Fatigue")
+lut.ApplyPreset("Inferno (matplotlib)", True)
+lut.AutomaticRescaleRangeMode = "Never"
+lut.RescaleTransferFunction(low, high)
+core.SetScalarBarVisibility(view, True)
+bar = GetScalarBar(lut, view)
+bar.Title = "Fatigue (MF)"
+bar.ComponentTitle = ""
+bar.TitleColor = bar.LabelColor = [0, 0, 0]
+bar.TitleFontSize = bar.LabelFontSize = 14
+bar.RangeLabelFormat = "%-#.2f"
+
+if os.path.isfile(args.posture):
+    body = XMLPolyDataReader(registrationName="posture", FileName=[args.posture])
+    bones = Tube(registrationName="bones", Input=body)
+    bones.Radius = 0.02
+    bones.NumberofSides = 12
+    bones_display = Show(bones, view)
+    bones_display.ColorArrayName = ["POINTS", ""]
+    bones_display.AmbientColor = bones_display.DiffuseColor = [0.8, 0.75, 0.65]
+else:
+    print(f"reach_view.py: no posture '{args.posture}', the body is not drawn")
+
+# World frame: x anterior, y up, z to the right; look from the front right, from above.
+view.CameraPosition = [3.0, 2.4, 3.2]
+view.CameraFocalPoint = [0.2, 1.0, 0.2]
+view.CameraViewUp = [0, 1, 0]
+ResetCamera(view)
+Render(view)
+print(f"reach_view.py: {args.reach}: Fatigue {low:.3f} .. {high:.3f}, "
+      f"tiring part Fatigue >= {fatigue_min:.3f}")
+if args.screenshot:
+    width, height = (int(v) for v in args.size.lower().split("x"))
+    SaveScreenshot(args.screenshot, view, ImageResolution=[width, height])
+    print(f"reach_view.py: wrote {args.screenshot}")

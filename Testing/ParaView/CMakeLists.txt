@@ -1,0 +1,20 @@
+# ParaView round trip: Debian's ParaView (pvbatch) opens the CLI's .vtu, .vtp and .pvd outputs,
+# finds their arrays and time steps, and saves screenshots; it also runs the shipped view
+# script Data/ParaView/reach_view.py.
+#
+# pvbatch needs ParaView's Python modules (python3-paraview), which conflict with
+# python3-vtk9: every build fetches them privately into the build tree (cached).
+find_program(FATIGUEIK_PVBATCH pvbatch DOC "ParaView's pvbatch, for the ParaView round-trip test")
+set(paraview_python ${CMAKE_BINARY_DIR}/ParaView-python)
+add_custom_target(paraview_python ALL
+  COMMAND ${CMAKE_COMMAND} -DDEST=${paraview_python}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/fetch_paraview_python.cmake
+  COMMENT "ParaView's Python modules for pvbatch (python3-paraview, unpacked privately)"
+  VERBATIM)
+
+# Skipped (exit code 77) only when pvbatch is absent.
+add_test(NAME paraview.round_trip
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py -v)
+set_tests_properties(paraview.round_trip PROPERTIES LABELS "paraview"
+  SKIP_RETURN_CODE 77 TIMEOUT 300
+  ENVIRONMENT "FATIGUEIK_EXE=$<TARGET_FILE:fatigueik>;FATIGUEIK_DATA=${FATIGUEIK_DATA_DIR};FATIGUEIK_PVBATCH=${FATIGUEIK_PVBATCH};FATIGUEIK_PARAVIEW_PYTHON=${paraview_python}/usr/lib/python3/dist-packages;FATIGUEIK_TEST_OUT=${CMAKE_BINARY_DIR}/Testing/Temporary/paraview;PYTHONPATH=${CMAKE_SOURCE_DIR}/Testing/Python")
