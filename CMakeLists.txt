@@ -97,6 +97,9 @@ if(FATIGUEIK_BUILD_TESTING)
   add_subdirectory(Testing)
 endif()
 
+# The API reference: target doc (Doxygen), and its test.
+add_subdirectory(Documentation)
+
 # The shipped data (models, strategies, scenarios) for the installed CLI and filters, and the
 # ParaView view script.
 install(DIRECTORY Data/Models Data/Strategies Data/Scenarios Data/ParaView
