@@ -36,11 +36,18 @@ def pvbatch(*args):
             "(target paraview_python: apt-get download python3-paraview, dpkg -x); see the "
             "build's warning (apt-get update, perhaps)")
     env = dict(os.environ, PYTHONPATH=PV_PYTHON)
-    p = subprocess.run([PVBATCH, "--force-offscreen-rendering", *args], env=env,
-                       capture_output=True, text=True, timeout=240)
+    for attempt in range(2):
+        p = subprocess.run([PVBATCH, "--force-offscreen-rendering", *args], env=env,
+                           capture_output=True, text=True, timeout=240)
+        # pvbatch sometimes aborts at start-up with "bad X server connection" when several X
+        # clients start at once (seen under xvfb-run with ctest -j2): one more try, said aloud.
+        if p.returncode == 0 or "bad X server connection" not in p.stderr:
+            break
+        print(f"pvbatch could not connect to the X server (DISPLAY={os.environ.get('DISPLAY')}); "
+              "trying again", file=sys.stderr)
     if p.returncode != 0:
         raise AssertionError(f"pvbatch {' '.join(args)} failed ({p.returncode}):\n"
-                             f"{p.stdout}\n{p.stderr[-3000:]}")
+                             f"{p.stdout}\n{p.stderr[:3000]}")
     return p
 
 
