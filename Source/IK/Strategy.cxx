@@ -243,6 +243,10 @@ std::string defaultDataDir()
   if (const char* env = std::getenv("FATIGUEIK_DATA"))
     if (*env)
       return env;
+  // An installed program's own data (after a moved prefix too) before the build's paths.
+  const std::string beside = dataDirBesideExecutable();
+  if (!beside.empty())
+    return beside;
   for (const char* dir : { FATIGUEIK_DATA_DIR, FATIGUEIK_INSTALL_DATA_DIR }) {
     if (*dir && std::ifstream(std::string(dir) + "/Strategies/direct.json"))
       return dir;

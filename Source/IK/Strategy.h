@@ -46,7 +46,8 @@ struct Strategy
 Strategy readStrategyFile(const std::string& path);
 Strategy readStrategyString(const std::string& text, const std::string& origin);
 /// The strategy shipped in Data/Strategies/NAME.json (NAME: direct, crouch, seated), found
-/// in `dataDir` (default: the FATIGUEIK_DATA environment variable, else the data folder of
+/// in `dataDir` (default: the FATIGUEIK_DATA environment variable, else the data installed
+/// beside the running program (PREFIX/bin -> PREFIX/share/fatigueik), else the data folder of
 /// the build or of the install).
 Strategy loadStrategy(const std::string& nameOrFile, const std::string& dataDir = "");
 /// The folder of the shipped data.
