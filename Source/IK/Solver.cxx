@@ -172,63 +172,136 @@ struct NullSpace
   bool allTaken = false;
 };
 
-/// Numerically filtered damped least-squares increment of one level in the null space P, and
-/// (when `project`) the projector update with the undamped pseudo-inverse (see Solver.h).
-void levelIncrement(const Eigen::MatrixXd& J,
-                    bool identity,
-                    const Eigen::VectorXd& e,
-                    NullSpace& P,
-                    const SolverOptions& o,
-                    double errorScale,
-                    double goalDistance,
-                    Eigen::VectorXd& delta,
-                    bool project,
-                    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>& eig)
+/// Numerically filtered damped least-squares increment of one level in the null space P
+/// (increment()), and then the projector update with the undamped pseudo-inverse (project(),
+/// from the same decomposition), see Solver.h. Holds its working matrices, so that the
+/// active-set loop, which solves a level again after each row it adds, allocates nothing.
+struct LevelSolver
 {
-  const Eigen::Index n = P.dim();
-  if (P.full()) {
-    delta.setZero(n);
-    return;
+  Eigen::MatrixXd Jh, JW, G, U;
+  Eigen::VectorXd s2, Ue, coef, tmp, Ju;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig3;
+
+  /// Eigen-decomposition Jh Jh^T = U diag(s2) U^T. Levels of up to three rows (a position, a
+  /// gaze, the CoM) use the fixed-size solver, with the Gram matrix padded by zeros: the
+  /// padding only adds zero eigenvalues, which the rank test leaves out.
+  void decompose()
+  {
+    const Eigen::Index m = Jh.rows();
+    if (m <= 3) {
+      Eigen::Matrix3d G3 = Eigen::Matrix3d::Zero();
+      G3.topLeftCorner(m, m).noalias() = Jh.lazyProduct(Jh.transpose());
+      eig3.compute(G3);
+      s2 = eig3.eigenvalues();
+      U = eig3.eigenvectors().topRows(m);
+    } else {
+      G.noalias() = Jh.lazyProduct(Jh.transpose());
+      eig.compute(G);
+      s2 = eig.eigenvalues();
+      U = eig.eigenvectors();
+    }
+    decomposed = true;
   }
-  if (identity) {
-    // A posture task on every active DOF (the rest posture): J P = P is a projector, its own
-    // pseudo-inverse.
-    delta = P.apply(e);
-    if (project)
+  enum
+  {
+    None,
+    Identity,
+    General
+  } kind = None;
+  bool decomposed = false;
+
+  /// Starts a level: Jh = J P for the current P.
+  void start(const Eigen::MatrixXd& J, bool identity, const NullSpace& P)
+  {
+    decomposed = false;
+    kind = P.full() ? None : identity ? Identity : General;
+    if (kind != General)
+      return;
+    Jh = J;
+    if (P.k > 0) {
+      // Coefficient-wise products: small matrices, the blocked kernels cost more.
+      JW.noalias() = J.lazyProduct(P.W.leftCols(P.k));
+      Jh.noalias() -= JW.lazyProduct(P.W.leftCols(P.k).transpose());
+    }
+  }
+
+  /// P lost the unit direction u (a row joined the working set): J P' = J P - (J P u) u^T,
+  /// since P u = u. A rank-one update instead of the product with the whole basis.
+  void taken(const NullSpace& P)
+  {
+    if (P.full()) {
+      kind = None;
+      return;
+    }
+    if (kind != General)
+      return;
+    const auto u = P.W.col(P.k - 1);
+    Ju.noalias() = Jh * u;
+    Jh.noalias() -= Ju * u.transpose();
+    decomposed = false;
+  }
+
+  /// The level's increment for the wanted change e (the level's dx minus what the levels
+  /// above already give it).
+  void increment(const Eigen::VectorXd& e,
+                 const NullSpace& P,
+                 const SolverOptions& o,
+                 double errorScale,
+                 double goalDistance,
+                 Eigen::VectorXd& delta)
+  {
+    if (kind == None) {
+      delta.setZero(P.dim());
+      return;
+    }
+    if (kind == Identity) {
+      // A posture task on every active DOF (the rest posture): J P = P is a projector, its
+      // own pseudo-inverse.
+      delta = P.apply(e);
+      return;
+    }
+    if (!decomposed)
+      decompose();
+    Ue.noalias() = U.transpose() * e;
+    coef.setZero(s2.size());
+    // The damping fades with the level's own error (as in Levenberg-Marquardt with
+    // error-based damping, Sugihara 2011): far from the goal it keeps the steps bounded near
+    // singular values; close to it, where the step is small anyway, it no longer slows
+    // convergence down.
+    const double fade = errorScale > 0 ? std::min(1.0, goalDistance / errorScale) : 1.0;
+    for (Eigen::Index k = 0; k < s2.size(); ++k) {
+      const double sigma = std::sqrt(std::max(0.0, s2[k]));
+      if (sigma < o.rankTolerance)
+        continue;
+      const double eps = o.dampingThreshold;
+      const double lambda2 =
+        sigma < eps ? fade * o.maxDamping * o.maxDamping * (1.0 - (sigma / eps) * (sigma / eps))
+                    : 0.0;
+      coef[k] = Ue[k] / (s2[k] + lambda2);
+    }
+    // delta = Jh^T U diag(coef): the damped least-squares increment.
+    tmp.noalias() = U * coef;
+    delta.noalias() = Jh.transpose() * tmp;
+  }
+
+  /// Takes the level out of P: P -= V V^T with V = Jh^T U_r Sigma_r^-1 (the right singular
+  /// vectors of the rank), from the decomposition of the last increment.
+  void project(NullSpace& P, const SolverOptions& o)
+  {
+    if (kind == Identity) {
       P.takeAll();
-    return;
-  }
-  const Eigen::MatrixXd Jh = P.rows(J);
-  eig.compute(Jh.lazyProduct(Jh.transpose()));
-  const Eigen::VectorXd& s2 = eig.eigenvalues();
-  const Eigen::MatrixXd& U = eig.eigenvectors();
-  const Eigen::VectorXd Ue = U.transpose() * e;
-  Eigen::VectorXd coef = Eigen::VectorXd::Zero(s2.size());
-  Eigen::Index rank = 0;
-  // The damping fades with the level's own error (as in Levenberg-Marquardt with error-based
-  // damping, Sugihara 2011): far from the goal it keeps the steps bounded near singular
-  // values; close to it, where the step is small anyway, it no longer slows convergence down.
-  const double fade = errorScale > 0 ? std::min(1.0, goalDistance / errorScale) : 1.0;
-  for (Eigen::Index k = 0; k < s2.size(); ++k) {
-    const double sigma = std::sqrt(std::max(0.0, s2[k]));
-    if (sigma < o.rankTolerance)
-      continue;
-    const double eps = o.dampingThreshold;
-    const double lambda2 =
-      sigma < eps ? fade * o.maxDamping * o.maxDamping * (1.0 - (sigma / eps) * (sigma / eps))
-                  : 0.0;
-    coef[k] = Ue[k] / (s2[k] + lambda2);
-    ++rank;
-  }
-  // delta = Jh^T U diag(coef): the damped least-squares increment.
-  delta = Jh.transpose() * (U * coef);
-  if (project && rank > 0) {
-    // P -= V V^T with V = Jh^T U_r Sigma_r^-1 (the right singular vectors of the rank).
+      return;
+    }
+    if (kind != General || !decomposed)
+      return;
     for (Eigen::Index k = 0; k < s2.size(); ++k)
-      if (std::sqrt(std::max(0.0, s2[k])) >= o.rankTolerance)
-        P.take(Jh.transpose() * (U.col(k) / std::sqrt(s2[k])));
+      if (std::sqrt(std::max(0.0, s2[k])) >= o.rankTolerance) {
+        tmp.noalias() = Jh.transpose() * (U.col(k) / std::sqrt(s2[k]));
+        P.take(tmp);
+      }
   }
-}
+};
 
 /// Puts one constraint row (c dq = r) into the working set at the current point of the
 /// recursion: dq moves onto it within the null space P of everything above, and P loses its
@@ -236,15 +309,19 @@ void levelIncrement(const Eigen::MatrixXd& J,
 template<typename RowT>
 bool insertRow(const RowT& row, NullSpace& P, Eigen::VectorXd& dq, double tolerance)
 {
-  // P c (P is symmetric).
-  Eigen::VectorXd c;
-  if (row.bound >= 0) {
-    c = Eigen::VectorXd::Zero(P.dim());
-    c[row.bound] = row.sign;
+  // P c (P is symmetric); for a joint limit, c = sign e_j and P c = sign (e_j - W W_j^T).
+  Eigen::VectorXd cp;
+  if (row.bound < 0) {
+    cp = P.apply(row.c.transpose());
+  } else if (P.allTaken) {
+    cp.setZero(P.dim());
   } else {
-    c = row.c.transpose();
+    if (P.k == 0)
+      cp.setZero(P.dim());
+    else
+      cp.noalias() = -row.sign * (P.W.leftCols(P.k) * P.W.row(row.bound).head(P.k).transpose());
+    cp[row.bound] += row.sign;
   }
-  const Eigen::VectorXd cp = P.apply(c);
   const double n2 = cp.squaredNorm();
   const double r = row.r;
   if (n2 < tolerance * tolerance)
@@ -435,18 +512,11 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     insertRow(rows[w], P, dq, options_.rankTolerance);
   }
   const double errorScale = inSolve_ ? options_.dampingErrorScale : 0.0;
+  LevelSolver level;
   for (size_t l = 0; l < J.size(); ++l) {
+    level.start(J[l], identity[l], P);
     for (;;) {
-      levelIncrement(J[l],
-                     identity[l],
-                     dx[l] - J[l] * dq,
-                     P,
-                     options_,
-                     errorScale,
-                     goalNorm[l],
-                     delta,
-                     false,
-                     eig);
+      level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
       candidate = dq + delta;
       const size_t w = mostViolated(candidate);
       if (w == rows.size() || rep.activeSetLoops >= options_.maxActiveSetLoops)
@@ -455,10 +525,13 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       inSet[w] = 1;
       // When the levels above leave this row no freedom it cannot be inserted; it is marked
       // all the same and the next violated row is tried.
+      const Eigen::Index before = P.k;
       insertRow(rows[w], P, dq, options_.rankTolerance);
+      if (P.k > before)
+        level.taken(P);
     }
-    levelIncrement(
-      J[l], identity[l], dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta, true, eig);
+    // P and dq are those of the last increment: project with its decomposition.
+    level.project(P, options_);
     dq += delta;
   }
   for (size_t i = 0; i < rows.size(); ++i)

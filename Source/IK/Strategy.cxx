@@ -503,16 +503,19 @@ ReachResult reach(IKSolver& solver,
                   const Eigen::Vector3d& goal,
                   const Eigen::VectorXd& seed,
                   double tolerance,
-                  bool gazeRequired)
+                  bool gazeRequired,
+                  double handTolerance)
 {
   const Model& m = setup.model();
   if (!goal.allFinite())
     throw Error("reach target is not finite");
   IKProblem p = setup.problem(goal);
-  if (!gazeRequired)
-    for (Task& t : p.tasks)
-      if (t.type == TaskType::LookAt)
-        t.optional = true;
+  for (Task& t : p.tasks) {
+    if (!gazeRequired && t.type == TaskType::LookAt)
+      t.optional = true;
+    if (handTolerance > 0 && t.type == TaskType::Position && t.target == goal)
+      t.tolerance = handTolerance;
+  }
   ReachResult r;
   r.posture = seed.size() == m.numDofs() ? seed : setup.startPosture();
   r.solve = solver.solve(p, r.posture);

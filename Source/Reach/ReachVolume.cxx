@@ -84,6 +84,8 @@ void checkReachOptions(const ReachVolumeOptions& o, const Model& model)
   need(o.maxIterations >= 1 && o.maxIterations <= 100000,
        "IK iteration cap must be in [1, 100000]");
   need(o.stallIterations >= 1 && o.stallIterations <= 1000, "IK stall window must be in [1, 1000]");
+  need(std::isfinite(o.handTolerance) && o.handTolerance >= 0 && o.handTolerance <= 1,
+       "the hand tolerance fraction must be in [0, 1]");
   need(std::isfinite(o.projectedProgress) && o.projectedProgress >= 0,
        "IK projected-progress factor must be finite and >= 0");
   need(o.restarts >= 0 && o.restarts <= 100, "IK restarts must be in [0, 100]");
@@ -220,7 +222,13 @@ ReachVolume buildReachVolume(const Model& model,
         const Eigen::VectorXd seed =
           s >= 0 ? vol.corners[static_cast<size_t>(s)].posture : setup.startPosture();
         const ReachResult r =
-          reach(solver, setup, c.position, seed, opt.tolerance, opt.gazeRequired);
+          reach(solver,
+                setup,
+                c.position,
+                seed,
+                opt.tolerance,
+                opt.gazeRequired,
+                opt.handTolerance > 0 ? opt.handTolerance * opt.tolerance : 0.0);
         queries.fetch_add(1);
         c.queried = true;
         c.reached = r.reached;

@@ -42,6 +42,9 @@ struct ReachVolumeOptions
   /// false (default): a corner's query ends when the hand is there, the gaze need not have
   /// converged (it still turns the head meanwhile).
   bool gazeRequired = false;
+  /// The hand task of a corner's query counts as met at this fraction of `tolerance` (the
+  /// strategy's finer tolerance is for single queries); 0: the strategy's.
+  double handTolerance = 0.5;
   bool floorBlocks = true;              ///< corners below the floor (y < 0) are unreachable, no IK
   std::function<void(double)> progress; ///< called with the fraction done (from one thread)
 };
