@@ -513,16 +513,65 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   }
   const double errorScale = inSolve_ ? options_.dampingErrorScale : 0.0;
   LevelSolver level;
+  // Warm start (solve() only): the joint limits that joined the working set at a level in
+  // the previous iteration, and whose joint still sits on that limit, join it again before
+  // the level is solved, instead of one solve of the level each. A warm limit that the level
+  // would rather leave (its residual decreases when the joint moves off the limit) sends the
+  // level back to the plain active-set loop.
+  const bool warm = inSolve_ && options_.warmStartLimits && pb.jointLimits;
+  const size_t firstBound = pb.constraints.size(); // rows: user, then 2 per active DOF
+  std::vector<int> enteredAt(rows.size(), -1);
   for (size_t l = 0; l < J.size(); ++l) {
-    level.start(J[l], identity[l], P);
+    bool fresh = false; // delta is the increment for the current P and dq
+    if (warm) {
+      std::vector<std::pair<size_t, Eigen::Index>> spec; // row, its column of W (-1: none)
+      const Eigen::Index savedK = P.k;
+      const Eigen::VectorXd savedDq = dq;
+      for (const auto& [code, at] : warmLimits_) {
+        if (at != static_cast<int>(l))
+          continue;
+        const size_t i = firstBound + static_cast<size_t>(code);
+        if (i >= rows.size() || inSet[i] || rows[i].r > 1e-12)
+          continue;
+        inSet[i] = 1;
+        enteredAt[i] = static_cast<int>(l);
+        const Eigen::Index before = P.k;
+        insertRow(rows[i], P, dq, options_.rankTolerance);
+        spec.emplace_back(i, P.k > before ? P.k - 1 : -1);
+      }
+      if (!spec.empty()) {
+        level.start(J[l], identity[l], P);
+        level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
+        const Eigen::VectorXd res = dx[l] - J[l] * (dq + delta);
+        bool release = false;
+        for (const auto& [i, col] : spec)
+          if (col >= 0 && res.dot(J[l] * P.W.col(col)) < -1e-12)
+            release = true;
+        if (release) {
+          P.k = savedK;
+          dq = savedDq;
+          for (const auto& sp : spec) {
+            inSet[sp.first] = 0;
+            enteredAt[sp.first] = -1;
+          }
+        } else {
+          fresh = true;
+        }
+      }
+    }
+    if (!fresh)
+      level.start(J[l], identity[l], P);
     for (;;) {
-      level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
+      if (!fresh)
+        level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
+      fresh = false;
       candidate = dq + delta;
       const size_t w = mostViolated(candidate);
       if (w == rows.size() || rep.activeSetLoops >= options_.maxActiveSetLoops)
         break;
       ++rep.activeSetLoops;
       inSet[w] = 1;
+      enteredAt[w] = static_cast<int>(l);
       // When the levels above leave this row no freedom it cannot be inserted; it is marked
       // all the same and the next violated row is tried.
       const Eigen::Index before = P.k;
@@ -533,6 +582,12 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     // P and dq are those of the last increment: project with its decomposition.
     level.project(P, options_);
     dq += delta;
+  }
+  if (warm) {
+    warmLimits_.clear();
+    for (size_t i = firstBound; i < rows.size(); ++i)
+      if (inSet[i] && rows[i].bound >= 0 && enteredAt[i] >= 0)
+        warmLimits_.emplace_back(static_cast<int>(i - firstBound), enteredAt[i]);
   }
   for (size_t i = 0; i < rows.size(); ++i)
     if (inSet[i] && !rows[i].equality)
@@ -765,6 +820,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   taskScale_ = 1.0;
   optionalScale_ = 1.0;
   inSolve_ = true;
+  warmLimits_.clear();
   rep = evaluate(pb, q);
   double current = merit(pb, rep);
   int it = 0;

@@ -50,11 +50,15 @@ struct SolverOptions
   double constraintTolerance = 1e-9; ///< violation of a linearized constraint that counts
   int maxIterations = 300;           ///< solve(): iteration cap
   int maxActiveSetLoops = 60;        ///< per iteration
-  double stallStep = 1e-9;           ///< solve(): |dq| below which the solver has stalled
-  int stallIterations = 12;          ///< ... for that many iterations in a row, or this many
-                                     ///< iterations without progress of the required tasks
-  double progressTolerance = 1e-4;   ///< relative decrease of the required residuals that counts
-                                     ///< as progress
+  /// solve(): the joint limits active at a level in the previous iteration, whose joints still
+  /// sit on them, join that level's working set at once (released again when the level would
+  /// rather move off them); step(dt) alone always starts from an empty working set.
+  bool warmStartLimits = true;
+  double stallStep = 1e-9;         ///< solve(): |dq| below which the solver has stalled
+  int stallIterations = 12;        ///< ... for that many iterations in a row, or this many
+                                   ///< iterations without progress of the required tasks
+  double progressTolerance = 1e-4; ///< relative decrease of the required residuals that counts
+                                   ///< as progress
   /// Once the highest required level is met, the lower required levels (a gaze the chain
   /// cannot turn, say) stop the solve after this many iterations without a relative
   /// improvement of lowerLevelProgress: reach queries are about the hand, and a lower level
@@ -182,6 +186,9 @@ private:
   double taskScale_ = 1.0;     ///< multiplies every task's dx (solve()'s trust region)
   double optionalScale_ = 1.0; ///< multiplies the optional tasks' dx (solve())
   bool inSolve_ = false;       ///< step() is called by solve()
+  /// solve(): the joint limits of the last iteration's working set (row offset among the
+  /// limit rows, level at which it joined), for the warm start of the next iteration.
+  std::vector<std::pair<int, int>> warmLimits_;
 };
 
 /// True when p lies inside the convex polygon shrunk by margin (any vertex order).
