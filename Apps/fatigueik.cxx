@@ -358,6 +358,10 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
             { "support_drift_m", r.supportDrift },
             { "gaze_error_deg", r.gazeError * 180.0 / M_PI },
             { "max_constraint_violation", r.maxConstraintViolation },
+            { "inside_body",
+              r.insideSegment >= 0
+                ? json(m.segments()[static_cast<size_t>(r.insideSegment)].name)
+                : json(nullptr) },
             { "active_constraints", active },
             { "tasks", tasks },
             { "target_m", { goal.x(), goal.y(), goal.z() } },
@@ -378,6 +382,9 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
             << "  centre of mass " << (r.comInSupport ? "inside" : "OUTSIDE")
             << " the support polygon; gaze error " << fixed(r.gazeError * 180 / M_PI, 1)
             << " deg\n";
+  if (r.insideSegment >= 0)
+    std::cout << "  the target lies inside the body ("
+              << m.segments()[static_cast<size_t>(r.insideSegment)].name << ")\n";
   if (!r.solve.activeConstraints.empty()) {
     std::cout << "  active constraints:";
     for (const auto& c : r.solve.activeConstraints)

@@ -7,6 +7,7 @@ add_library(FatigueIKCore
   Body/ModelIO.cxx
   Kinematics/Kinematics.cxx
   Kinematics/Summary.cxx
+  Kinematics/BodyVolume.cxx
   IK/Task.cxx
   IK/Solver.cxx
   IK/Strategy.cxx

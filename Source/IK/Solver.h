@@ -36,6 +36,7 @@ struct LinearConstraint
   bool equality = false;
 };
 
+/// Tuning of the IK solver: damping, step limits, stopping rules (see Documentation/Method.md).
 struct SolverOptions
 {
   double dampingThreshold = 0.05; ///< singular value below which damping starts
@@ -119,6 +120,7 @@ struct IKProblem
   double balanceMargin = 0.01; ///< m
 };
 
+/// A task's state at the end of a solve.
 struct TaskReport
 {
   std::string name;
@@ -128,6 +130,7 @@ struct TaskReport
   bool met;
 };
 
+/// What one IK iteration did.
 struct StepReport
 {
   double time = 0.0; ///< simulated time after the step (s)
@@ -137,6 +140,7 @@ struct StepReport
   std::vector<std::string> activeConstraints; ///< inequalities in the final working set
 };
 
+/// How a solve ended, with the residuals and constraints at its final posture.
 struct SolveReport
 {
   StopReason reason = StopReason::IterationCap;

@@ -3,6 +3,7 @@
 #include "Common/Error.h"
 #include "Common/Files.h"
 #include "Common/JsonReader.h"
+#include "Kinematics/BodyVolume.h"
 
 #include <algorithm>
 #include <cmath>
@@ -527,8 +528,11 @@ ReachResult reach(IKSolver& solver,
   r.supportDrift = r.solve.supportDrift;
   r.comInSupport = r.solve.comInSupport;
   r.maxConstraintViolation = r.solve.maxConstraintViolation;
+  const int hand = m.sites()[static_cast<size_t>(setup.gripSite())].segment;
+  r.insideSegment = segmentContaining(
+    bodyCapsules(m, d), goal, { hand, m.segments()[static_cast<size_t>(hand)].parent });
   r.reached = r.positionError <= tolerance && r.comInSupport && r.supportDrift <= 1e-5 &&
-              r.maxConstraintViolation <= 1e-9;
+              r.maxConstraintViolation <= 1e-9 && r.insideSegment < 0;
   return r;
 }
 

@@ -103,6 +103,7 @@ private:
   std::vector<int> goalTasks_;
 };
 
+/// The answer of a reach query.
 struct ReachResult
 {
   bool reached = false;
@@ -111,6 +112,10 @@ struct ReachResult
   double supportDrift = 0.0;  ///< m, largest displacement of a support from its start
   bool comInSupport = true;
   double maxConstraintViolation = 0.0;
+  /// The body segment whose volume (Kinematics/BodyVolume.h) holds the goal at the final
+  /// posture, the reaching hand and forearm aside; -1: none. A goal inside one's own body is
+  /// not reached.
+  int insideSegment = -1;
   SolveReport solve;       ///< the solver's report
   Eigen::VectorXd posture; ///< the final (closest) posture
 };

@@ -28,6 +28,7 @@ enum class TaskType
 
 std::string toString(TaskType t);
 
+/// One IK task: what it controls, its goal, gain, clamp, tolerance and priority level.
 struct Task
 {
   TaskType type = TaskType::Position;

@@ -22,6 +22,7 @@
 
 namespace fik {
 
+/// The motion-flow root: floating, or a segment held at a world pose.
 struct Root
 {
   static constexpr int kFloating = -1;

@@ -24,6 +24,8 @@
 
 namespace fik {
 
+/// What a reach volume is built from: bounds, depths, the reach tolerance, the hold and the
+/// IK limits per corner.
 struct ReachVolumeOptions
 {
   Eigen::AlignedBox3d bounds;     ///< the root cube (m); empty: sized from the body and chain
@@ -55,6 +57,7 @@ Eigen::AlignedBox3d defaultReachBounds(const ReachSetup& setup);
 /// Refuses options that would exhaust memory or make no sense; throws fik::Error.
 void checkReachOptions(const ReachVolumeOptions& o, const Model& model);
 
+/// One lattice corner: where it is, whether the grip reached it, its posture and fatigue.
 struct ReachCorner
 {
   std::array<int, 3> lattice; ///< integer coordinates on the finest lattice
@@ -69,6 +72,7 @@ struct ReachCorner
   int iterations = 0;   ///< IK iterations its query took (all attempts)
 };
 
+/// One leaf voxel of the octree: its place, depth, status and corners.
 struct ReachLeaf
 {
   std::array<int, 3> origin; ///< lattice coordinates of its minimum corner
@@ -77,6 +81,7 @@ struct ReachLeaf
   std::array<int, 8> corners; ///< indices into ReachVolume::corners (VTK voxel order)
 };
 
+/// A built reach volume: its corners (solved once each) and leaves.
 struct ReachVolume
 {
   Eigen::AlignedBox3d bounds;

@@ -79,7 +79,11 @@ class FatiguePlayback(unittest.TestCase):
         self.assertEqual([float(t) for t, _ in lines], [5.0 * i for i in range(steps)])
         mf = [float(v) for _, v in lines]
         self.assertEqual(mf[0], 0.0)
-        self.assertEqual(mf, sorted(mf))  # holding the load only tires
+        # Holding the load tires (the first half of the minute only rises); later the fatigue
+        # minimization may move the load off the most fatigued half-joint, so the peak may dip.
+        self.assertEqual(mf[:7], sorted(mf[:7]))
+        self.assertGreater(mf[6], mf[1])
+        self.assertTrue(all(0.0 <= v <= 1.0 for v in mf))
         self.assertGreater(mf[-1], 0.1)
 
     def test_pictures_change_over_time(self):

@@ -1,5 +1,6 @@
 #include "Body/DefaultHuman.h"
 #include "Common/Error.h"
+#include "Kinematics/BodyVolume.h"
 #include "Reach/ReachVolume.h"
 
 #include "TestSupport.h"
@@ -240,6 +241,53 @@ TEST_CASE("reach volumes relate across chains as the seed's Fig. 5-8 describes",
   // (B) is larger than (A): the spine adds reach; (C) reaches lower than (B): the hips.
   CHECK(count(upper) > count(arm));
   CHECK(lowest(whole) < lowest(upper));
+}
+
+TEST_CASE("the body's own volume is not reachable", "[reach][body]")
+{
+  const Model& m = human();
+  Data d(m);
+  forwardKinematics(m, d, m.restPosture());
+  // Equal-volume capsules: a trunk about as thick as a person's (chest depth 0.2-0.25 m), a
+  // forearm a few centimetres.
+  const int thorax = m.segmentIndex("thorax"), forearm = m.segmentIndex("r_forearm");
+  CHECK(capsuleRadius(m, thorax) > 0.08);
+  CHECK(capsuleRadius(m, thorax) < 0.16);
+  CHECK(capsuleRadius(m, forearm) > 0.025);
+  CHECK(capsuleRadius(m, forearm) < 0.05);
+
+  const Strategy st = loadStrategy("direct");
+  const ReachSetup arm(m, st, "arm", Hand::Right);
+  IKSolver solver(m);
+  const Eigen::Isometry3d& T = d.pose[static_cast<size_t>(thorax)];
+  const Eigen::Vector3d mid = T * (0.5 * m.segments()[static_cast<size_t>(thorax)].end);
+  const ReachResult inside = reach(solver, arm, mid);
+  REQUIRE(inside.insideSegment >= 0); // the thorax, or the abdomen whose capsule overlaps it
+  const std::string holder = m.segments()[static_cast<size_t>(inside.insideSegment)].name;
+  CHECK((holder == "thorax" || holder == "abdomen"));
+  CHECK_FALSE(inside.reached);
+  const ReachResult front = reach(solver, arm, mid + Eigen::Vector3d(0.35, 0, 0.1));
+  CHECK(front.insideSegment < 0);
+  CHECK(front.reached);
+
+  // No reached corner of an arm volume (the trunk does not move) lies within the trunk's
+  // capsules at the rest posture; the grid is fine enough to put corners there.
+  ReachVolumeOptions o;
+  o.maxDepth = 4;
+  o.hold = 0;
+  const ReachVolume v = buildReachVolume(m, arm, o);
+  const std::vector<Capsule> body = bodyCapsules(m, d);
+  int inTrunk = 0, trunkCorners = 0;
+  for (const ReachCorner& c : v.corners) {
+    const int s = segmentContaining(body, c.position);
+    if (s < 0 || (m.segments()[static_cast<size_t>(s)].name != "thorax" &&
+                  m.segments()[static_cast<size_t>(s)].name != "abdomen"))
+      continue;
+    ++trunkCorners;
+    inTrunk += c.reached ? 1 : 0;
+  }
+  CHECK(trunkCorners > 0);
+  CHECK(inTrunk == 0);
 }
 
 TEST_CASE("reach options are checked", "[reach][errors]")
