@@ -16,6 +16,20 @@ bool finite(const Eigen::Vector3d& v)
   return v.allFinite();
 }
 
+// Plausibility bounds: a body model far outside them is a typo or a unit mix-up, and its
+// forward kinematics, torques and fatigue would overflow to infinities and NaNs downstream.
+constexpr double kMaxLength = 10.0;        ///< m, any offset, CoM, end or site position
+constexpr double kMaxSegmentMass = 1000.0; ///< kg
+constexpr double kMaxInertia = 1000.0;     ///< kg·m²
+constexpr double kMaxStrength = 1e5;       ///< N·m
+constexpr double kMaxAngle = 2 * M_PI;     ///< rad, revolute limits (a full turn each way)
+constexpr double kMaxTranslation = 1000.0; ///< m, the floating base's translation limits
+
+bool within(const Eigen::Vector3d& v, double bound)
+{
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
+}
+
 template<typename T>
 std::string str(const T& v)
 {
@@ -82,6 +96,8 @@ void Model::validate()
   const int ns = static_cast<int>(d_.segments.size());
   if (ns == 0)
     fail("model has no segments");
+  if (ns > kMaxSegments)
+    fail("model has " + str(ns) + " segments (at most " + str(kMaxSegments) + ")");
   if (d_.joints.size() != d_.segments.size())
     fail("model must have exactly one joint per segment (" + str(d_.segments.size()) +
          " segments, " + str(d_.joints.size()) + " joints)");
@@ -116,6 +132,15 @@ void Model::validate()
       fail("segment '" + seg.name + "' has a non-symmetric inertia tensor");
     if (seg.inertia.diagonal().minCoeff() < 0)
       fail("segment '" + seg.name + "' has a negative moment of inertia");
+    if (seg.mass > kMaxSegmentMass)
+      fail("segment '" + seg.name + "' has an absurd mass " + str(seg.mass) + " kg (at most " +
+           str(kMaxSegmentMass) + " kg)");
+    if (!within(seg.com, kMaxLength) || !within(seg.end, kMaxLength))
+      fail("segment '" + seg.name + "' has its centre of mass or end more than " + str(kMaxLength) +
+           " m from its joint");
+    if (seg.inertia.cwiseAbs().maxCoeff() > kMaxInertia)
+      fail("segment '" + seg.name + "' has an absurd inertia (at most " + str(kMaxInertia) +
+           " kg·m²)");
     totalMass_ += seg.mass;
   }
   if (!(totalMass_ > 0))
@@ -131,6 +156,9 @@ void Model::validate()
       fail("joint '" + jt.name + "' parent does not match its segment's parent");
     if (!finite(jt.offset))
       fail("joint '" + jt.name + "' has a non-finite offset");
+    if (!within(jt.offset, kMaxLength))
+      fail("joint '" + jt.name + "' has an absurd offset (more than " + str(kMaxLength) +
+           " m from its parent's origin)");
     if (jt.firstDof != expectedDof)
       fail("joint '" + jt.name + "' DOFs are not contiguous");
     if (j == 0) {
@@ -165,6 +193,12 @@ void Model::validate()
       fail("DOF '" + dof.name + "' axis must be a finite unit vector");
     if (!std::isfinite(dof.lower) || !std::isfinite(dof.upper) || !std::isfinite(dof.rest))
       fail("DOF '" + dof.name + "' has a non-finite limit or rest value");
+    const double maxLimit = dof.type == DofType::Revolute ? kMaxAngle : kMaxTranslation;
+    if (std::abs(dof.lower) > maxLimit || std::abs(dof.upper) > maxLimit)
+      fail(
+        "DOF '" + dof.name + "' has an absurd limit (at most " +
+        (dof.type == DofType::Revolute ? std::string("360 degrees") : str(kMaxTranslation) + " m") +
+        " either way)");
     if (dof.lower > dof.upper)
       fail("DOF '" + dof.name + "' has its lower limit " + str(dof.lower) +
            " above its upper limit " + str(dof.upper));
@@ -175,10 +209,14 @@ void Model::validate()
       if (!std::isfinite(st.peak) || st.peak < 0)
         fail("DOF '" + dof.name + "' (" + h->motion + ") has an invalid strength " + str(st.peak) +
              " N·m");
+      if (st.peak > kMaxStrength)
+        fail("DOF '" + dof.name + "' (" + h->motion + ") has an absurd strength " + str(st.peak) +
+             " N·m (at most " + str(kMaxStrength) + " N·m)");
       if (st.angles.size() != st.torques.size())
         fail("DOF '" + dof.name + "' (" + h->motion + ") strength table sizes differ");
       for (size_t i = 0; i < st.angles.size(); ++i) {
-        if (!std::isfinite(st.angles[i]) || !std::isfinite(st.torques[i]) || st.torques[i] < 0)
+        if (!std::isfinite(st.angles[i]) || !std::isfinite(st.torques[i]) || st.torques[i] < 0 ||
+            st.torques[i] > kMaxStrength)
           fail("DOF '" + dof.name + "' (" + h->motion + ") strength table has a bad entry");
         if (i > 0 && !(st.angles[i] > st.angles[i - 1]))
           fail("DOF '" + dof.name + "' (" + h->motion +
@@ -194,6 +232,10 @@ void Model::validate()
       fail("site '" + site.name + "' is on no segment of the model");
     if (!finite(site.position) || !finite(site.direction))
       fail("site '" + site.name + "' has a non-finite position or direction");
+    if (!within(site.position, kMaxLength))
+      fail("site '" + site.name + "' is more than " + str(kMaxLength) + " m from its segment");
+    if (!site.direction.isZero(0.0) && std::abs(site.direction.norm() - 1.0) > 1e-9)
+      fail("site '" + site.name + "' has a direction that is neither zero nor a unit vector");
   }
 
   // Euler-tour numbering for O(1) ancestor tests.
@@ -202,14 +244,22 @@ void Model::validate()
     children[static_cast<size_t>(d_.segments[s].parent)].push_back(s);
   tin_.assign(static_cast<size_t>(ns), 0);
   tout_.assign(static_cast<size_t>(ns), 0);
+  // Iterative (a deep chain must not overflow the stack): (segment, next child) pairs.
   int clock = 0;
-  std::function<void(int)> visit = [&](int s) {
-    tin_[static_cast<size_t>(s)] = clock++;
-    for (int c : children[static_cast<size_t>(s)])
-      visit(c);
-    tout_[static_cast<size_t>(s)] = clock++;
-  };
-  visit(0);
+  std::vector<std::pair<int, size_t>> stack{ { 0, 0 } };
+  tin_[0] = clock++;
+  while (!stack.empty()) {
+    auto& [s, next] = stack.back();
+    const std::vector<int>& kids = children[static_cast<size_t>(s)];
+    if (next < kids.size()) {
+      const int c = kids[next++];
+      tin_[static_cast<size_t>(c)] = clock++;
+      stack.emplace_back(c, 0);
+    } else {
+      tout_[static_cast<size_t>(s)] = clock++;
+      stack.pop_back();
+    }
+  }
 }
 
 const HalfJoint& Model::halfJoint(int h) const

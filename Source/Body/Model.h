@@ -170,6 +170,8 @@ public:
   int rootSegment() const { return 0; }
   /// The floating base joint (HumanoidRoot), always joint 0, DOFs 0..5.
   static constexpr int kBaseDofs = 6;
+  /// The most segments a model may have (a human model has tens).
+  static constexpr int kMaxSegments = 1000;
 
   double totalMass() const { return totalMass_; }
   Eigen::VectorXd lowerLimits() const;

@@ -89,8 +89,8 @@ void readDof(const JsonReader& r,
   else
     r.fail(w + "/type", "unknown DOF type '" + type + "' (expected revolute or prismatic)");
   k.axis = r.vec3(obj, w, "axis");
-  const double n = k.axis.norm();
-  if (!(n > 1e-9))
+  const double n = k.axis.stableNorm(); // no overflow for large components
+  if (!(n > 1e-9) || !std::isfinite(n))
     r.fail(w + "/axis", "axis must not be zero");
   k.axis /= n;
   const bool rev = k.type == DofType::Revolute;
@@ -180,6 +180,10 @@ Model readModelString(const std::string& text, const std::string& origin)
   const json& segs = r.array(doc, "", "segments");
   if (segs.empty())
     r.fail("/segments", "a model needs at least one segment");
+  if (segs.size() > static_cast<size_t>(Model::kMaxSegments))
+    r.fail("/segments",
+           "a model has at most " + std::to_string(Model::kMaxSegments) + " segments, got " +
+             std::to_string(segs.size()));
   const size_t ns = segs.size();
   std::map<std::string, size_t> byName;
   std::vector<std::string> parentName(ns);
@@ -309,10 +313,11 @@ Model readModelString(const std::string& text, const std::string& origin)
       site.position = r.vec3(sites[i], w, "position_m");
       r.onlyKeys(sites[i], w, { "name", "segment", "position_m", "direction", "description" });
       site.direction = r.optVec3(sites[i], w, "direction");
-      if (!site.direction.isZero()) {
-        if (site.direction.norm() < 1e-9)
+      if (!site.direction.isZero(0.0)) { // exactly zero: no direction
+        const double n = site.direction.stableNorm();
+        if (!(n >= 1e-9) || !std::isfinite(n))
           r.fail(w + "/direction", "direction must be a non-zero vector");
-        site.direction.normalize();
+        site.direction /= n;
       }
       site.description = r.optString(sites[i], w, "description");
       d.sites.push_back(site);
@@ -328,14 +333,13 @@ Model readModelString(const std::string& text, const std::string& origin)
 
 Model readModelFile(const std::string& path)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ModelError("model file '" + path + "': cannot be opened (" + std::strerror(errno) + ")");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (s.str().empty())
-    throw ModelError("model file '" + path + "': the file is empty");
-  return readModelString(s.str(), path);
+  std::string text;
+  try {
+    text = readDocument("model file", path);
+  } catch (const Error& e) {
+    throw ModelError(e.what());
+  }
+  return readModelString(text, path);
 }
 
 std::string writeModelString(const Model& model)
@@ -406,7 +410,7 @@ std::string writeModelString(const Model& model)
     json js{ { "name", site.name },
              { "segment", model.segments()[static_cast<size_t>(site.segment)].name },
              { "position_m", vec(site.position) } };
-    if (!site.direction.isZero())
+    if (!site.direction.isZero(0.0))
       js["direction"] = vec(site.direction);
     if (!site.description.empty())
       js["description"] = site.description;

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -31,8 +32,37 @@ void writeFileAtomically(const std::string& path, const std::string& contents)
   }
 }
 
+void checkWritable(const std::string& path)
+{
+  namespace fs = std::filesystem;
+  auto fail = [&](const std::string& why) {
+    throw Error("cannot write '" + path + "' (" + why + ")");
+  };
+  if (path.empty())
+    fail("empty file name");
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec))
+    fail("it is a folder");
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::exists(dir, ec))
+    fail("no folder '" + dir.string() + "'");
+  if (!fs::is_directory(dir, ec))
+    fail("'" + dir.string() + "' is not a folder");
+  const std::string probe = path + ".tmp-fatigueik"; // the name writeFileAtomically uses
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    if (!out)
+      fail(std::strerror(errno));
+  }
+  std::remove(probe.c_str());
+}
+
 std::string readFile(const std::string& path)
 {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) // it opens, and reads as empty
+    throw Error("'" + path + "' cannot be opened (it is a folder)");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Error("'" + path + "' cannot be opened (" + std::strerror(errno) + ")");

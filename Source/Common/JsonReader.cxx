@@ -1,6 +1,8 @@
 #include "Common/JsonReader.h"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 namespace fik {
@@ -107,6 +109,12 @@ int JsonReader::integer(const json& obj, const std::string& where, const char* k
   const json& v = member(obj, where, key);
   if (!v.is_number_integer())
     fail(where + "/" + key, "expected an integer, got " + std::string(v.type_name()));
+  // get<int>() would wrap a larger one (4294967297 would read as 1).
+  const bool fits = v.is_number_unsigned()
+                      ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX)
+                      : v.get<std::int64_t>() >= INT_MIN && v.get<std::int64_t>() <= INT_MAX;
+  if (!fits)
+    fail(where + "/" + key, "integer " + v.dump() + " is out of range");
   return v.get<int>();
 }
 

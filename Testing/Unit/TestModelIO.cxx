@@ -2,6 +2,7 @@
 #include "Body/ModelIO.h"
 #include "Common/Error.h"
 #include "Common/Files.h"
+#include "Common/JsonReader.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -206,6 +207,59 @@ TEST_CASE("malformed model files are rejected, each with its own message", "[io]
         d["rest_m"] = 0;
       }),
       "must be rotational" },
+    // Plausibility bounds (issue 8): numbers that would overflow FK, torques or fatigue.
+    { "absurd mass",
+      mutated([](json& j) { segmentNamed(j, "r_thigh")["mass_kg"] = 1e300; }),
+      "absurd mass 1e+300 kg" },
+    { "absurd offset",
+      mutated([](json& j) {
+        segmentNamed(j, "r_calf")["joint"]["offset_m"] = { 0, -1e300, 0 };
+      }),
+      "has an absurd offset" },
+    { "absurd centre of mass",
+      mutated([](json& j) {
+        segmentNamed(j, "r_calf")["com_m"] = { 0, 50, 0 };
+      }),
+      "centre of mass or end more than 10 m" },
+    { "absurd inertia",
+      mutated([](json& j) { segmentNamed(j, "r_calf")["inertia_kg_m2"][0] = 1e200; }),
+      "absurd inertia" },
+    { "absurd strength",
+      mutated([](json& j) {
+        segmentNamed(j, "r_calf")["joint"]["dofs"][0]["positive"]["strength_Nm"] = 1e300;
+      }),
+      "absurd strength 1e+300" },
+    { "absurd joint limits (Riener's exponentials overflow)",
+      mutated([](json& j) {
+        segmentNamed(j, "r_thigh")["joint"]["dofs"][0]["limits_deg"] = { -1e6, 1e6 };
+      }),
+      "absurd limit (at most 360 degrees" },
+    { "absurd site position",
+      mutated([](json& j) {
+        j["sites"][0]["position_m"] = { 1e9, 0, 0 };
+      }),
+      "more than 10 m from its segment" },
+    { "site direction too small to normalize",
+      mutated([](json& j) {
+        j["sites"][0]["direction"] = { 1e-200, 0, 0 };
+      }),
+      "direction must be a non-zero vector" },
+    { "too many segments",
+      mutated([](json& j) {
+        json chain = segmentNamed(j, "r_hand");
+        std::string parent = "r_hand";
+        for (int i = 0; i < 1001; ++i) {
+          json s = chain;
+          s["name"] = "link" + std::to_string(i);
+          s["parent"] = parent;
+          s["joint"]["name"] = "joint" + std::to_string(i);
+          for (size_t k = 0; k < s["joint"]["dofs"].size(); ++k)
+            s["joint"]["dofs"][k]["name"] = "dof" + std::to_string(i) + "_" + std::to_string(k);
+          parent = s["name"];
+          j["segments"].push_back(s);
+        }
+      }),
+      "at most 1000 segments" },
   };
   std::set<std::string> messages;
   for (const Case& c : cases) {
@@ -227,6 +281,51 @@ TEST_CASE("a missing model file is an error naming the file", "[io][errors]")
 {
   REQUIRE_THROWS_WITH(readModelFile("/nonexistent/model.json"),
                       Contains("/nonexistent/model.json") && Contains("cannot be opened"));
+}
+
+TEST_CASE("an axis of huge components is normalized without overflow", "[io]")
+{
+  // Its plain norm overflows to infinity, which made the axis zero.
+  const Model m = readModelString(mutated([](json& j) {
+    segmentNamed(j, "r_calf")["joint"]["dofs"][0]["axis"] = { 0, 1e308, 1e308 };
+  }));
+  const Dof& d = m.dofs()[static_cast<size_t>(m.dofIndex("r_knee_flexion"))];
+  CHECK(d.axis.isApprox(Eigen::Vector3d(0, 1, 1).normalized()));
+}
+
+TEST_CASE("a folder given as a model file is refused as a folder", "[io][errors]")
+{
+  REQUIRE_THROWS_WITH(readModelFile(FATIGUEIK_DATA_DIR), Contains("it is a folder"));
+  REQUIRE_THROWS_WITH(readDocument("scenario file", FATIGUEIK_DATA_DIR),
+                      Contains("scenario file") && Contains("it is a folder"));
+}
+
+TEST_CASE("a huge integer is refused, not wrapped around", "[io][errors]")
+{
+  // 4294967297 = 2^32 + 1 would read as 1 through a plain conversion to int.
+  const JsonReader r("test file", "t.json");
+  for (const char* text : { R"({"level": 4294967297})",
+                            R"({"level": -4294967295})",
+                            R"({"level": 18446744073709551615})" }) {
+    CAPTURE(text);
+    REQUIRE_THROWS_WITH(r.integer(r.parse(text), "", "level"), Contains("out of range"));
+  }
+  CHECK(r.integer(r.parse(R"({"level": 2147483647})"), "", "level") == 2147483647);
+  CHECK(r.integer(r.parse(R"({"level": -2147483648})"), "", "level") == -2147483647 - 1);
+}
+
+TEST_CASE("checkWritable refuses what cannot be written and leaves nothing behind", "[io]")
+{
+  CHECK_THROWS_WITH(checkWritable("/nonexistent-dir/x.json"), Contains("no folder"));
+  CHECK_THROWS_WITH(checkWritable(FATIGUEIK_DATA_DIR), Contains("it is a folder"));
+  CHECK_THROWS_WITH(checkWritable(std::string(FATIGUEIK_DATA_DIR) + "/Models/default-male.json/x"),
+                    Contains("is not a folder"));
+  CHECK_THROWS_WITH(checkWritable(""), Contains("empty file name"));
+  const std::string path = "fatigueik_writable_test.json";
+  std::remove(path.c_str());
+  checkWritable(path);
+  CHECK_FALSE(std::ifstream(path).good());
+  CHECK_FALSE(std::ifstream(path + ".tmp-fatigueik").good());
 }
 
 TEST_CASE("atomic writes leave no file behind on failure", "[io]")
