@@ -117,7 +117,17 @@ void checkScenario(const Scenario& s)
   need(std::isfinite(s.maxJointSpeedDeg) && s.maxJointSpeedDeg > 0 && s.maxJointSpeedDeg <= 1000,
        "maximum joint speed must be in (0, 1000] deg/s");
   need(std::isfinite(s.outputInterval) && s.outputInterval >= 0, "output interval must be >= 0 s");
-  need(s.goal.allFinite(), "goal must be finite");
+  // A target kilometres away is a typo, and its distance overflows the IK's error norms.
+  need(s.goal.allFinite() && s.goal.cwiseAbs().maxCoeff() <= 1000,
+       "goal must be finite and within 1000 m of the origin");
+  for (const Scenario::Extra& e : s.extraTasks)
+    need(e.target.allFinite() && e.target.cwiseAbs().maxCoeff() <= 1000,
+         "extra task target of '" + e.site + "' must be finite and within 1000 m of the origin");
+  for (const Scenario::Load& l : s.loads)
+    need(std::isfinite(l.kg) && l.kg >= 0 && l.kg <= 200,
+         "a held mass must be in [0, 200] kg, got " + JsonReader::fmt(l.kg));
+  for (const auto& [dof, deg] : s.initialPostureDeg)
+    need(std::isfinite(deg), "initial posture of '" + dof + "' is not finite");
 }
 
 namespace {

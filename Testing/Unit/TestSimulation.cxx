@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <limits>
+
 using namespace fik;
 using Catch::Matchers::Contains;
 
@@ -132,4 +134,18 @@ TEST_CASE("scenario files are validated", "[simulation][errors]")
   Scenario sc = scenario("arm-hold");
   sc.loads.push_back({ "r_tail", 1.0 });
   REQUIRE_THROWS_WITH(simulate(human(), sc), Contains("unknown site 'r_tail'"));
+  // Targets kilometres away (their distances overflow the IK's norms) and values that only
+  // a program, not a file, can set.
+  REQUIRE_THROWS_WITH(readScenarioString(head + R"("goal_m": [1e300, 0, 0]})", "s.json"),
+                      Contains("goal must be finite and within 1000 m"));
+  REQUIRE_THROWS_WITH(
+    readScenarioString(head + R"("extra_tasks": [{"site": "l_grip", "target_m": [0, 5000, 0]}]})",
+                       "s.json"),
+    Contains("extra task target of 'l_grip'"));
+  sc = scenario("arm-hold");
+  sc.loads = { { "r_grip", std::numeric_limits<double>::quiet_NaN() } };
+  REQUIRE_THROWS_WITH(simulate(human(), sc), Contains("held mass"));
+  sc = scenario("arm-hold");
+  sc.initialPostureDeg["r_elbow_flexion"] = std::numeric_limits<double>::infinity();
+  REQUIRE_THROWS_WITH(simulate(human(), sc), Contains("initial posture of 'r_elbow_flexion'"));
 }
