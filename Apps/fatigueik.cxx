@@ -17,7 +17,9 @@
 #include "vtkFatigueSimulation.h"
 #include "vtkFieldData.h"
 #include "vtkInformation.h"
+#include "vtkLogger.h"
 #include "vtkNew.h"
+#include "vtkOutputWindow.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkReachVolume.h"
@@ -107,7 +109,11 @@ bool parse(const std::string& name,
            po::variables_map& vm)
 {
   d.add_options()("help,h", "show this help");
-  po::store(po::command_line_parser(args).options(d).run(), vm);
+  const po::parsed_options parsed = po::command_line_parser(args).options(d).run();
+  // No subcommand takes positional arguments: a stray word is a mistake, not to be ignored.
+  for (const std::string& a : po::collect_unrecognized(parsed.options, po::include_positional))
+    throw UsageError("unexpected argument '" + a + "'");
+  po::store(parsed, vm);
   if (vm.count("help")) {
     std::cout << "Usage: fatigueik " << name << " " << usage << "\n\n" << d << "\n";
     return false;
@@ -126,6 +132,51 @@ void requireExtension(const std::string& option, const std::string& path, const 
 {
   if (extensionOf(path) != ext)
     throw UsageError(option + " '" + path + "' must end in " + ext);
+}
+
+/// The output files of the running subcommand: each is checked before any work is done, and
+/// the ones this run created are removed again when it fails, so that a failed run leaves no
+/// output (and no half set of outputs) behind.
+class Outputs
+{
+public:
+  void add(const std::string& path, bool folder = false)
+  {
+    if (path.empty())
+      return;
+    if (!folder)
+      fik::checkWritable(path);
+    std::error_code ec;
+    entries_.push_back({ path, std::filesystem::exists(path, ec) });
+  }
+  void removeCreated() const
+  {
+    for (const Entry& e : entries_)
+      if (!e.existed) {
+        std::error_code ec;
+        std::filesystem::remove_all(e.path, ec);
+      }
+  }
+
+private:
+  struct Entry
+  {
+    std::string path;
+    bool existed;
+  };
+  std::vector<Entry> entries_;
+};
+
+Outputs& outputs()
+{
+  static Outputs o;
+  return o;
+}
+
+void prepareOutputs(std::initializer_list<std::string> paths)
+{
+  for (const std::string& p : paths)
+    outputs().add(p);
 }
 
 std::string fixed(double v, int digits)
@@ -151,6 +202,7 @@ int cmdModel(const std::string& name, const std::vector<std::string>& args)
     return 0;
   if (!output.empty())
     requireExtension("--output", output, ".json");
+  prepareOutputs({ output });
   const fik::Model m = body.load(vm);
   const fik::ModelSummary s = fik::summarize(m);
   if (!output.empty())
@@ -220,6 +272,7 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
   requireExtension("--output", output, ".vtp");
   if (!png.empty())
     requireExtension("--png", png, ".png");
+  prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   Eigen::VectorXd q = m.zeroPosture();
   for (const std::string& s : dofs) {
@@ -254,17 +307,38 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
   return 0;
 }
 
+/// The largest world coordinate a target or a bound may have (m): the body is about 2 m tall.
+constexpr double kMaxCoordinate = 1000.0;
+
+/// Parses exactly n comma-separated finite numbers ("1,2,3"; no empty field, no extra one).
+bool parseNumbers(const std::string& text, size_t n, double* out)
+{
+  size_t count = 0, start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    const std::string field =
+      text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::istringstream in(field);
+    double v;
+    if (count == n || !(in >> v) || !(in >> std::ws).eof() || !std::isfinite(v))
+      return false;
+    out[count++] = v;
+    if (comma == std::string::npos)
+      break;
+    start = comma + 1;
+  }
+  return count == n;
+}
+
 /// Parses "X,Y,Z" (metres) into a finite vector.
 Eigen::Vector3d parsePoint(const std::string& option, const std::string& text)
 {
   Eigen::Vector3d p;
-  std::string s = text;
-  for (char& c : s)
-    if (c == ',')
-      c = ' ';
-  std::istringstream in(s);
-  if (!(in >> p.x() >> p.y() >> p.z()) || !(in >> std::ws).eof() || !p.allFinite())
+  if (!parseNumbers(text, 3, p.data()))
     throw UsageError(option + " '" + text + "' must be three finite numbers X,Y,Z (metres)");
+  if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+    throw UsageError(option + " '" + text + "' is absurdly far: each coordinate must be within " +
+                     fixed(kMaxCoordinate, 0) + " m");
   return p;
 }
 
@@ -321,6 +395,7 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
     requireExtension("--output", output, ".vtp");
   if (!png.empty())
     requireExtension("--png", png, ".png");
+  prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   const fik::Strategy st = fik::loadStrategy(strategy);
   const fik::ReachSetup setup(m, st, chain, fik::parseHand(hand));
@@ -503,6 +578,7 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     requireExtension("--plot", plot, ".png");
   if (!output.empty())
     requireExtension("--output", output, ".vtp");
+  prepareOutputs({ csv, plot, output });
 
   const fik::Model m = body.load(vm);
   const fik::Strategy st = fik::loadStrategy(strategy);
@@ -668,8 +744,15 @@ struct PipelineWatch
 {
   vtkNew<vtkCallbackCommand> bar, onError;
   std::string failure;
+  int displayMode;
   PipelineWatch(vtkAlgorithm* algo, const char* what)
+    : displayMode(vtkOutputWindow::GetInstance()->GetDisplayMode())
   {
+    // The algorithm's error becomes the one message; the executive's dump of the failed
+    // request (and its colours) is not for a user. VTK 9 prints errors through its logger
+    // and its output window: both are silenced while the watch lasts.
+    vtkOutputWindow::GetInstance()->SetDisplayModeToNever();
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     bar->SetCallback(progressBar);
     bar->SetClientData(const_cast<char*>(what));
     algo->AddObserver(vtkCommand::ProgressEvent, bar);
@@ -684,6 +767,13 @@ struct PipelineWatch
     });
     algo->AddObserver(vtkCommand::ErrorEvent, onError);
   }
+  ~PipelineWatch()
+  {
+    vtkOutputWindow::GetInstance()->SetDisplayMode(displayMode);
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_INFO);
+  }
+  PipelineWatch(const PipelineWatch&) = delete;
+  PipelineWatch& operator=(const PipelineWatch&) = delete;
   void check() const
   {
     if (!failure.empty())
@@ -736,6 +826,9 @@ int cmdSimulate(const std::string& name, const std::vector<std::string>& args)
     requireExtension("--output", output, ".pvd");
   if (!plot.empty())
     requireExtension("--plot", plot, ".png");
+  prepareOutputs({ output, csv, plot });
+  if (!output.empty())
+    outputs().add(pvdFramesDir(output), true);
 
   vtkNew<vtkFatigueSimulation> sim;
   sim->SetScenarioFile(scenario.c_str());
@@ -933,6 +1026,7 @@ int cmdReach(const std::string& name, const std::vector<std::string>& args)
   positiveFinite("--hold", hold, true);
   if (threads < 0)
     throw UsageError("--threads must be >= 0");
+  prepareOutputs({ output, png });
   vtkNew<vtkReachVolume> rv;
   if (!model.empty())
     rv->SetModelFile(model.c_str());
@@ -941,18 +1035,14 @@ int cmdReach(const std::string& name, const std::vector<std::string>& args)
   rv->SetHand(hand.c_str());
   rv->SetMaximumDepth(depth);
   rv->SetMinimumDepth(minDepth);
-  if (!bounds.empty()) {
-    std::string t = bounds;
-    for (char& c : t)
-      if (c == ',')
-        c = ' ';
-    std::istringstream in(t);
+  if (vm.count("bounds")) {
     double b[6];
-    for (double& v : b)
-      if (!(in >> v) || !std::isfinite(v))
-        throw UsageError("--bounds '" + bounds + "' must be six finite numbers");
-    if (!(in >> std::ws).eof())
+    if (!parseNumbers(bounds, 6, b))
       throw UsageError("--bounds '" + bounds + "' must be six finite numbers");
+    for (double v : b)
+      if (std::abs(v) > kMaxCoordinate)
+        throw UsageError("--bounds '" + bounds + "' is absurdly large: each must be within " +
+                         fixed(kMaxCoordinate, 0) + " m");
     if (b[0] >= b[1] || b[2] >= b[3] || b[4] >= b[5])
       throw UsageError("--bounds: each minimum must be below its maximum");
     rv->SetBounds(b);
@@ -1078,8 +1168,20 @@ int main(int argc, char** argv)
     return 2;
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
+  // Whatever the failure, the outputs this run created are removed (see Outputs).
+  struct RemoveOnFailure
+  {
+    bool ok = false;
+    ~RemoveOnFailure()
+    {
+      if (!ok)
+        outputs().removeCreated();
+    }
+  } guard;
   try {
-    return it->second.run(name, args);
+    const int code = it->second.run(name, args);
+    guard.ok = code == 0;
+    return code;
   } catch (const po::error& e) {
     std::cerr << "fatigueik " << name << ": " << e.what() << " (see fatigueik " << name
               << " --help)\n";
