@@ -4,3 +4,9 @@ add_test(NAME cli.fatigueik
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py -v)
 set_tests_properties(cli.fatigueik PROPERTIES LABELS "cli"
   ENVIRONMENT "FATIGUEIK_EXE=$<TARGET_FILE:fatigueik>;FATIGUEIK_DATA=${FATIGUEIK_DATA_DIR}")
+
+# The bad-input sweep: every subcommand x every bad input that applies to it.
+add_test(NAME cli.bad_input
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_bad_input.py)
+set_tests_properties(cli.bad_input PROPERTIES LABELS "cli" TIMEOUT 900
+  ENVIRONMENT "FATIGUEIK_EXE=$<TARGET_FILE:fatigueik>;FATIGUEIK_DATA=${FATIGUEIK_DATA_DIR}")
