@@ -143,7 +143,8 @@ double maxPositionError(const IKProblem& pb, const SolveReport& r)
 
 SimulationResult simulate(const Model& model,
                           const Scenario& sc,
-                          const std::function<void(double)>& progress)
+                          const std::function<void(double)>& progress,
+                          const SolverOptions& ik)
 {
   checkScenario(sc);
   Strategy st = loadStrategy(sc.strategy);
@@ -159,7 +160,7 @@ SimulationResult simulate(const Model& model,
   const std::vector<int> supports = setup.contactSegments();
 
   SimulationResult res;
-  IKSolver solver(model);
+  IKSolver solver(model, ik);
   Eigen::VectorXd q = setup.startPosture();
   // The posture at t = 0: the tasks solved without time limits (reaching the load first).
   const SolveReport start = solver.solve(base, q);

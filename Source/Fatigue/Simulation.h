@@ -91,9 +91,11 @@ struct SimulationResult
   bool initialReached = true;
 };
 
-/// Runs a scenario on `model`. Progress (0..1) goes to `progress` when given.
+/// Runs a scenario on `model`. Progress (0..1) goes to `progress` when given. `ik` sets the
+/// solver's options (its maxJointSpeed is the scenario's); the defaults suit every scenario.
 SimulationResult simulate(const Model& model,
                           const Scenario& scenario,
-                          const std::function<void(double)>& progress = {});
+                          const std::function<void(double)>& progress = {},
+                          const SolverOptions& ik = {});
 
 } // namespace fik
