@@ -20,6 +20,20 @@ if(FATIGUEIK_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(FATIGUEIK_FUZZ "Build the libFuzzer targets of Testing/Fuzz (clang; with ASan and UBSan)" OFF)
+if(FATIGUEIK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FATIGUEIK_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  if(FATIGUEIK_BUILD_VTK)
+    message(FATAL_ERROR "FATIGUEIK_FUZZ builds the core only: add -DFATIGUEIK_BUILD_VTK=OFF")
+  endif()
+  # Coverage instrumentation everywhere (the core is what is fuzzed); the fuzz executables
+  # add libFuzzer's main (Testing/Fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own targets only (VTK's headers are included as system headers).
 set(FATIGUEIK_WARNINGS -Wall -Wextra -Wpedantic)

@@ -2,8 +2,10 @@
 # FatigueIK: install what is missing (Debian bookworm), configure, build, then
 #   run   - the main job on the default body (outputs in ./out), or
 #   test  - the whole test suite (ctest under xvfb-run), then the core's unit tests again
-#           under AddressSanitizer + UndefinedBehaviorSanitizer.
-# Usage: bash Scripts/build.sh run|test      (environment: BUILD_DIR, default ./build)
+#           under AddressSanitizer + UndefinedBehaviorSanitizer, then a short libFuzzer run of
+#           each fuzz target (clang; Documentation/Hardening.md).
+# Usage: bash Scripts/build.sh run|test      (environment: BUILD_DIR, default ./build;
+#        SANITIZE_BUILD_DIR, FUZZ_BUILD_DIR; FUZZ_SECONDS per fuzz target, default 20)
 set -euo pipefail
 
 mode=${1:-}
@@ -17,6 +19,7 @@ build=${BUILD_DIR:-$top/build}
 
 packages=(cmake g++ make pkg-config libvtk9-dev libeigen3-dev libboost-program-options-dev
   catch2 nlohmann-json3-dev libtbb-dev libbenchmark-dev libpython3-dev xvfb xauth)
+packages+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -54,4 +57,15 @@ else
   cmake --build "$asan" -j "$(nproc)"
   (cd "$asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --output-on-failure -j "$(nproc)")
+  # Fuzzing (libFuzzer, clang, core only): each target for FUZZ_SECONDS from the committed
+  # corpus; a crash, a sanitizer report, an unexpected exception, a timeout (5 s) or an
+  # out-of-memory (2 GiB) fails the run, and the input is left in
+  # $fuzz/Testing/Fuzz/work/TARGET/artifacts/.
+  fuzz=${FUZZ_BUILD_DIR:-$top/build-fuzz}
+  echo "== fuzz build in $fuzz"
+  CC=clang CXX=clang++ cmake -S "$top" -B "$fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DFATIGUEIK_BUILD_VTK=OFF -DFATIGUEIK_BUILD_BENCHMARKS=OFF -DFATIGUEIK_FUZZ=ON \
+    -DFATIGUEIK_FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
+  cmake --build "$fuzz" -j "$(nproc)" --target fatigueik_fuzz
+  (cd "$fuzz" && ctest --output-on-failure -L '^fuzz$' -j "$(nproc)")
 fi
