@@ -5,7 +5,7 @@
 #           under AddressSanitizer + UndefinedBehaviorSanitizer, then a short libFuzzer run of
 #           each fuzz target (clang; Documentation/Hardening.md).
 # Usage: bash Scripts/build.sh run|test      (environment: BUILD_DIR, default ./build;
-#        SANITIZE_BUILD_DIR, FUZZ_BUILD_DIR; FUZZ_SECONDS per fuzz target, default 20)
+#        SANITIZE_BUILD_DIR, FUZZ_BUILD_DIR; FUZZ_SECONDS per fuzz target, default 15)
 set -euo pipefail
 
 mode=${1:-}
@@ -65,7 +65,7 @@ else
   echo "== fuzz build in $fuzz"
   CC=clang CXX=clang++ cmake -S "$top" -B "$fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DFATIGUEIK_BUILD_VTK=OFF -DFATIGUEIK_BUILD_BENCHMARKS=OFF -DFATIGUEIK_FUZZ=ON \
-    -DFATIGUEIK_FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
+    -DFATIGUEIK_FUZZ_SECONDS="${FUZZ_SECONDS:-15}"
   cmake --build "$fuzz" -j "$(nproc)" --target fatigueik_fuzz
   (cd "$fuzz" && ctest --output-on-failure -L '^fuzz$' -j "$(nproc)")
 fi

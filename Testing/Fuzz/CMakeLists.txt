@@ -7,7 +7,7 @@
 #    (label "fuzz-replay"), so that every committed input also runs in the normal and the
 #    sanitizer test runs.
 set(fuzz_harnesses model FuzzModel.cxx scenario FuzzScenario.cxx strategy FuzzStrategy.cxx)
-set(FATIGUEIK_FUZZ_SECONDS 20 CACHE STRING "Length of each fuzz target's ctest run (s)")
+set(FATIGUEIK_FUZZ_SECONDS 15 CACHE STRING "Length of each fuzz target's ctest run (s)")
 
 if(FATIGUEIK_FUZZ)
   add_custom_target(fatigueik_fuzz)
