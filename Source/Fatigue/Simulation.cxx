@@ -117,7 +117,17 @@ void checkScenario(const Scenario& s)
   need(std::isfinite(s.maxJointSpeedDeg) && s.maxJointSpeedDeg > 0 && s.maxJointSpeedDeg <= 1000,
        "maximum joint speed must be in (0, 1000] deg/s");
   need(std::isfinite(s.outputInterval) && s.outputInterval >= 0, "output interval must be >= 0 s");
-  need(s.goal.allFinite(), "goal must be finite");
+  // A target kilometres away is a typo, and its distance overflows the IK's error norms.
+  need(s.goal.allFinite() && s.goal.cwiseAbs().maxCoeff() <= 1000,
+       "goal must be finite and within 1000 m of the origin");
+  for (const Scenario::Extra& e : s.extraTasks)
+    need(e.target.allFinite() && e.target.cwiseAbs().maxCoeff() <= 1000,
+         "extra task target of '" + e.site + "' must be finite and within 1000 m of the origin");
+  for (const Scenario::Load& l : s.loads)
+    need(std::isfinite(l.kg) && l.kg >= 0 && l.kg <= 200,
+         "a held mass must be in [0, 200] kg, got " + JsonReader::fmt(l.kg));
+  for (const auto& [dof, deg] : s.initialPostureDeg)
+    need(std::isfinite(deg), "initial posture of '" + dof + "' is not finite");
 }
 
 namespace {
@@ -133,7 +143,8 @@ double maxPositionError(const IKProblem& pb, const SolveReport& r)
 
 SimulationResult simulate(const Model& model,
                           const Scenario& sc,
-                          const std::function<void(double)>& progress)
+                          const std::function<void(double)>& progress,
+                          const SolverOptions& ik)
 {
   checkScenario(sc);
   Strategy st = loadStrategy(sc.strategy);
@@ -149,7 +160,7 @@ SimulationResult simulate(const Model& model,
   const std::vector<int> supports = setup.contactSegments();
 
   SimulationResult res;
-  IKSolver solver(model);
+  IKSolver solver(model, ik);
   Eigen::VectorXd q = setup.startPosture();
   // The posture at t = 0: the tasks solved without time limits (reaching the load first).
   const SolveReport start = solver.solve(base, q);
