@@ -479,6 +479,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
         P.take(v);
       }
       rep.feasible = (C * dq - rc).cwiseAbs().maxCoeff() < 1e-7;
+      if (!rep.feasible)
+        rep.conflict = "the equality constraints";
       restore = dq;
     }
   }
@@ -503,13 +505,36 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
     return worst;
   };
+  auto rowName = [&](size_t i) -> std::string {
+    switch (rows[i].kind) {
+      case Row::User:
+        return pb.constraints[static_cast<size_t>(rows[i].index)].name;
+      case Row::Upper:
+      case Row::Lower:
+        return model_.dofs()[static_cast<size_t>(rows[i].index)].name +
+               (rows[i].kind == Row::Upper ? " upper limit" : " lower limit");
+      case Row::Support:
+        return "support " + model_.segments()[static_cast<size_t>(rows[i].index)].name;
+      case Row::Balance:
+        return "balance edge " + std::to_string(rows[i].index);
+    }
+    return "?";
+  };
   rep.activeSetLoops = 0;
   // Constraints violated before any task (the equalities' initialization can cross them).
   for (size_t w;
        rep.activeSetLoops < options_.maxActiveSetLoops && (w = mostViolated(dq)) != rows.size();
        ++rep.activeSetLoops) {
     inSet[w] = 1;
-    insertRow(rows[w], P, dq, options_.rankTolerance);
+    // A user constraint or a joint limit that the equalities (and the rows taken before it)
+    // leave no freedom for, and that they violate by more than a linearization error, cannot
+    // hold together with them: the hard constraints contradict each other.
+    if (!insertRow(rows[w], P, dq, options_.rankTolerance) &&
+        (rows[w].kind == Row::User || rows[w].bound >= 0) &&
+        (rows[w].dot(dq) - rows[w].r) / std::max(rows[w].norm, 1e-300) > 1e-6 && rep.feasible) {
+      rep.feasible = false;
+      rep.conflict = rowName(w);
+    }
   }
   const double errorScale = inSolve_ ? options_.dampingErrorScale : 0.0;
   LevelSolver level;
@@ -591,24 +616,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   }
   for (size_t i = 0; i < rows.size(); ++i)
     if (inSet[i] && !rows[i].equality)
-      switch (rows[i].kind) {
-        case Row::User:
-          rep.activeConstraints.push_back(pb.constraints[static_cast<size_t>(rows[i].index)].name);
-          break;
-        case Row::Upper:
-        case Row::Lower:
-          rep.activeConstraints.push_back(
-            model_.dofs()[static_cast<size_t>(rows[i].index)].name +
-            (rows[i].kind == Row::Upper ? " upper limit" : " lower limit"));
-          break;
-        case Row::Support:
-          rep.activeConstraints.push_back(
-            "support " + model_.segments()[static_cast<size_t>(rows[i].index)].name);
-          break;
-        case Row::Balance:
-          rep.activeConstraints.push_back("balance edge " + std::to_string(rows[i].index));
-          break;
-      }
+      rep.activeConstraints.push_back(rowName(i));
 
   // Bounded step: per-iteration clamp and joint speed limit. The equalities' own increment
   // (restoring the supports from their linearization error, tiny) is always taken whole; the
@@ -907,6 +915,8 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   out.reason = reason;
   out.iterations = it;
   out.activeConstraints = last.activeConstraints;
+  if (reason == StopReason::Infeasible)
+    out.conflict = last.conflict;
   return out;
 }
 

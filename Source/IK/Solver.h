@@ -135,8 +135,9 @@ struct StepReport
 {
   double time = 0.0; ///< simulated time after the step (s)
   int activeSetLoops = 0;
-  double stepNorm = 0.0;                      ///< |dq| taken
-  bool feasible = true;                       ///< the working set could be satisfied
+  double stepNorm = 0.0; ///< |dq| taken
+  bool feasible = true;  ///< the working set could be satisfied
+  std::string conflict;  ///< when not: the constraint that contradicts the ones before it
   std::vector<std::string> activeConstraints; ///< inequalities in the final working set
 };
 
@@ -152,6 +153,7 @@ struct SolveReport
   double maxConstraintViolation = 0;          ///< of the fixed constraints and limits at the end
   double supportDrift = 0;                    ///< m, largest distance of a support from its pose
   bool comInSupport = true;                   ///< balance at the end (true without a polygon)
+  std::string conflict; ///< Infeasible: the constraint that contradicts the others
   bool allTasksMet() const;
 };
 

@@ -221,14 +221,26 @@ ReachVolume buildReachVolume(const Model& model,
         const int s = b.seedOf[static_cast<size_t>(pending[i])];
         const Eigen::VectorXd seed =
           s >= 0 ? vol.corners[static_cast<size_t>(s)].posture : setup.startPosture();
-        const ReachResult r =
-          reach(solver,
-                setup,
-                c.position,
-                seed,
-                opt.tolerance,
-                opt.gazeRequired,
-                opt.handTolerance > 0 ? opt.handTolerance * opt.tolerance : 0.0);
+        const double handTolerance =
+          opt.handTolerance > 0 ? opt.handTolerance * opt.tolerance : 0.0;
+        ReachResult r =
+          reach(solver, setup, c.position, seed, opt.tolerance, opt.gazeRequired, handTolerance);
+        if (!r.reached && r.insideSegment >= 0 && s >= 0) {
+          // The neighbour's posture led the hand into the body (a crouch that puts a shin
+          // where the goal is, say): ask once more from the start posture.
+          ReachResult again = reach(solver,
+                                    setup,
+                                    c.position,
+                                    setup.startPosture(),
+                                    opt.tolerance,
+                                    opt.gazeRequired,
+                                    handTolerance);
+          again.solve.iterations += r.solve.iterations;
+          if (again.reached)
+            r = std::move(again);
+          else
+            r.solve.iterations = again.solve.iterations;
+        }
         queries.fetch_add(1);
         c.queried = true;
         c.reached = r.reached;

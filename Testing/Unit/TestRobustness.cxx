@@ -208,10 +208,12 @@ TEST_CASE("solving to and past a fully stretched arm ends finite with a clear st
     Eigen::Vector3d at;
     bool reachable;
   };
-  for (const Goal& goal : { Goal{ grip, true },                 // exactly at full stretch
-                            Goal{ grip + 0.3 * along, false },  // straight past it
-                            Goal{ grip + 1e-3 * along, false }, // just past it (tolerance 0.1 mm)
-                            Goal{ shoulder, false } }) {        // at the shoulder centre
+  for (const Goal& goal : { Goal{ grip, true },                // exactly at full stretch
+                            Goal{ grip + 0.3 * along, false }, // straight past it
+                            // just past it: 1 cm (a wrist turn that lines the palmar grip
+                            // offset up with the arm adds about 2 mm)
+                            Goal{ grip + 1e-2 * along, false },
+                            Goal{ shoulder, false } }) { // at the shoulder centre
     CAPTURE(goal.at.transpose());
     p.tasks = { positionTask(m, "r_grip", goal.at, 1) };
     Eigen::VectorXd q = stretchedForward(m);
@@ -403,11 +405,9 @@ TEST_CASE("two equalities that cannot both hold end as infeasible", "[robustness
   CHECK(r.maxConstraintViolation > 0.1); // reported, not hidden
 }
 
-// The next three cases may fail (Source/IK, reported in issue 8): the solver ends them finite,
-// promptly and with the violation in maxConstraintViolation, but as Stalled (after its
-// restarts), not as Infeasible; its step() even reports the working set feasible while a
-// user inequality in it is violated by 0.5.
-TEST_CASE("an equality the joint limits forbid ends as infeasible", "[robustness][ik][!mayfail]")
+// A user constraint or a joint limit that the equalities (and the rows taken before it) leave
+// no freedom for ends the solve as Infeasible, naming it.
+TEST_CASE("an equality the joint limits forbid ends as infeasible", "[robustness][ik]")
 {
   const Model& m = human();
   IKProblem p = pelvisFixed(m, rightArm(m));
@@ -417,11 +417,12 @@ TEST_CASE("an equality the joint limits forbid ends as infeasible", "[robustness
   Eigen::VectorXd q = m.restPosture();
   const SolveReport r = solveBounded(m, p, q);
   CHECK(r.reason == StopReason::Infeasible);
+  CHECK(r.conflict == "r_elbow_flexion upper limit");
+  CHECK(r.iterations == 1);
   CHECK(r.maxConstraintViolation > 0.1);
 }
 
-TEST_CASE("an inequality that contradicts an equality ends as infeasible",
-          "[robustness][ik][!mayfail]")
+TEST_CASE("an inequality that contradicts an equality ends as infeasible", "[robustness][ik]")
 {
   const Model& m = human();
   IKProblem p = pelvisFixed(m, rightArm(m));
@@ -431,10 +432,12 @@ TEST_CASE("an inequality that contradicts an equality ends as infeasible",
   Eigen::VectorXd q = m.restPosture();
   const SolveReport r = solveBounded(m, p, q);
   CHECK(r.reason == StopReason::Infeasible);
+  CHECK(r.conflict == "elbow at most 0.5");
+  CHECK(r.iterations == 1);
   CHECK(r.maxConstraintViolation > 0.1);
 }
 
-TEST_CASE("contradictory inequalities end as infeasible", "[robustness][ik][!mayfail]")
+TEST_CASE("contradictory inequalities end as infeasible", "[robustness][ik]")
 {
   const Model& m = human();
   IKProblem p = pelvisFixed(m, rightArm(m));
@@ -446,6 +449,8 @@ TEST_CASE("contradictory inequalities end as infeasible", "[robustness][ik][!may
   Eigen::VectorXd q = m.restPosture();
   const SolveReport r = solveBounded(m, p, q);
   CHECK(r.reason == StopReason::Infeasible);
+  CHECK(r.conflict == "elbow at most 0.5");
+  CHECK(r.iterations == 1);
   CHECK(r.maxConstraintViolation > 0.1);
 }
 
