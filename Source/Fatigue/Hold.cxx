@@ -23,7 +23,8 @@ HoldResult holdPosture(const Model& model,
                        const std::vector<ExternalLoad>& loads,
                        double duration,
                        double sampleDt,
-                       Data& scratch)
+                       Data& scratch,
+                       bool allEndurances)
 {
   if (!std::isfinite(duration) || duration < 0)
     throw Error("hold duration must be finite and >= 0 s");
@@ -39,20 +40,37 @@ HoldResult holdPosture(const Model& model,
   double t = 0.0;
   for (long i = 1; i <= steps; ++i) {
     const double next = sampleDt > 0 ? std::min(duration, i * sampleDt) : duration;
-    for (int h = 0; h < nh; ++h)
-      advance(states[static_cast<size_t>(h)],
-              r.loads.targetLoad[h],
-              next - t,
-              params[static_cast<size_t>(h)]);
+    for (int h = 0; h < nh; ++h) {
+      FatigueState& st = states[static_cast<size_t>(h)];
+      // A rested half-joint that nothing loads stays rested (the exact solution): about half
+      // of them, the other direction of every loaded DOF.
+      if (r.loads.targetLoad[h] == 0 && st.MA == 0 && st.MF == 0)
+        continue;
+      advance(st, r.loads.targetLoad[h], next - t, params[static_cast<size_t>(h)]);
+    }
     t = next;
     r.samples.push_back({ t, states });
   }
   r.endurance.assign(static_cast<size_t>(nh), std::numeric_limits<double>::infinity());
   r.weakestEndurance = std::numeric_limits<double>::infinity();
+  // Without allEndurances: per muscle group, the most loaded half-joint (ties: the first).
+  std::vector<char> needed(static_cast<size_t>(nh), 1);
+  if (!allEndurances) {
+    for (int h = 0; h < nh; ++h)
+      for (int g = 0; g < nh && needed[static_cast<size_t>(h)] && r.loads.targetLoad[h] < 1.0;
+           ++g) // an overloaded one (endurance 0, no integration) is always kept: ties at 0
+        if (g != h && model.halfJoint(g).group == model.halfJoint(h).group) {
+          const double a = r.loads.targetLoad[g], b = r.loads.targetLoad[h];
+          if (a > b || (a == b && g < h))
+            needed[static_cast<size_t>(h)] = 0;
+        }
+  }
   for (int h = 0; h < nh; ++h) {
     const double TL = r.loads.targetLoad[h];
     r.overload = r.overload || TL > 1.0;
-    if (TL > 0)
+    if (!needed[static_cast<size_t>(h)])
+      r.endurance[static_cast<size_t>(h)] = std::numeric_limits<double>::quiet_NaN();
+    else if (TL > 0)
       r.endurance[static_cast<size_t>(h)] =
         TL >= 1.0 ? 0.0 : enduranceTime(TL, params[static_cast<size_t>(h)]);
     if (r.endurance[static_cast<size_t>(h)] < r.weakestEndurance) {

@@ -34,6 +34,10 @@ struct HoldResult
 /// Holds posture q with `loads` for `duration` s from the rested state, supported by
 /// `supports`; samples the states every sampleDt s (0: only the start and the end). The
 /// posture is static, so the target loads are constant and the 3CC integration is exact.
+/// allEndurances = false: only the endurance times that can be the shortest are computed, the
+/// one of the most loaded half-joint of each muscle group (the endurance time falls with the
+/// load for the same parameters); the others are NaN. weakest and weakestEndurance are the
+/// same either way.
 HoldResult holdPosture(const Model& model,
                        const PassiveTorques& passive,
                        const Eigen::VectorXd& q,
@@ -41,6 +45,7 @@ HoldResult holdPosture(const Model& model,
                        const std::vector<ExternalLoad>& loads,
                        double duration,
                        double sampleDt,
-                       Data& scratch);
+                       Data& scratch,
+                       bool allEndurances = true);
 
 } // namespace fik

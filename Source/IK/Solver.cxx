@@ -178,7 +178,8 @@ struct NullSpace
 /// active-set loop, which solves a level again after each row it adds, allocates nothing.
 struct LevelSolver
 {
-  Eigen::MatrixXd Jh, JW, G, U;
+  Eigen::MatrixXd Jh, JW, G, U, Jn, Wn;
+  std::vector<Eigen::Index> nz;
   Eigen::VectorXd s2, Ue, coef, tmp, Ju;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig3;
@@ -220,8 +221,24 @@ struct LevelSolver
       return;
     Jh = J;
     if (P.k > 0) {
-      // Coefficient-wise products: small matrices, the blocked kernels cost more.
-      JW.noalias() = J.lazyProduct(P.W.leftCols(P.k));
+      // J W over the DOFs the level moves only (a gaze moves the spine and neck, the CoM task
+      // the legs and pelvis): coefficient-wise products, small matrices.
+      nz.clear();
+      for (Eigen::Index j = 0; j < J.cols(); ++j)
+        if (J.col(j).squaredNorm() > 0)
+          nz.push_back(j);
+      const Eigen::Index nn = static_cast<Eigen::Index>(nz.size());
+      if (nn < J.cols()) {
+        Jn.resize(J.rows(), nn);
+        Wn.resize(nn, P.k);
+        for (Eigen::Index i = 0; i < nn; ++i) {
+          Jn.col(i) = J.col(nz[static_cast<size_t>(i)]);
+          Wn.row(i) = P.W.row(nz[static_cast<size_t>(i)]).head(P.k);
+        }
+        JW.noalias() = Jn.lazyProduct(Wn);
+      } else {
+        JW.noalias() = J.lazyProduct(P.W.leftCols(P.k));
+      }
       Jh.noalias() -= JW.lazyProduct(P.W.leftCols(P.k).transpose());
     }
   }

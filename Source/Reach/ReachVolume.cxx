@@ -257,12 +257,13 @@ ReachVolume buildReachVolume(const Model& model,
           c.fatigue = 0.0;
           for (const FatigueState& st : f.fatigue)
             c.fatigue = std::max(c.fatigue, st.MF);
-          const HoldResult h = holdPosture(model, passive, f.q, contacts, loads, 0.0, 0.0, scratch);
+          const HoldResult h =
+            holdPosture(model, passive, f.q, contacts, loads, 0.0, 0.0, scratch, false);
           c.endurance = h.weakestEndurance;
           c.weakest = h.weakest;
         } else {
           const HoldResult h =
-            holdPosture(model, passive, c.posture, contacts, loads, opt.hold, 0.0, scratch);
+            holdPosture(model, passive, c.posture, contacts, loads, opt.hold, 0.0, scratch, false);
           c.fatigue = h.maxFatigue;
           c.endurance = h.weakestEndurance;
           c.weakest = h.weakest;

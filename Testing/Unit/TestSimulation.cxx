@@ -1,5 +1,6 @@
 #include "Body/DefaultHuman.h"
 #include "Common/Error.h"
+#include "Fatigue/Hold.h"
 #include "Fatigue/Simulation.h"
 
 #include "TestSupport.h"
@@ -7,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include <limits>
+#include <random>
 
 using namespace fik;
 using Catch::Matchers::Contains;
@@ -148,4 +150,46 @@ TEST_CASE("scenario files are validated", "[simulation][errors]")
   sc = scenario("arm-hold");
   sc.initialPostureDeg["r_elbow_flexion"] = std::numeric_limits<double>::infinity();
   REQUIRE_THROWS_WITH(simulate(human(), sc), Contains("initial posture of 'r_elbow_flexion'"));
+}
+
+TEST_CASE("a hold's weakest half-joint is the same with only the endurance times that can be "
+          "the shortest",
+          "[hold]")
+{
+  const Model& m = human();
+  const PassiveTorques passive(m);
+  Data scratch(m);
+  std::mt19937 rng(11);
+  const std::vector<int> feet = { m.segmentIndex("l_foot"), m.segmentIndex("r_foot") };
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q = m.restPosture();
+    for (const char* dof : { "r_shoulder_flexion",
+                             "r_shoulder_abduction",
+                             "r_elbow_flexion",
+                             "vl5_flexion",
+                             "r_hip_flexion",
+                             "l_knee_flexion" }) {
+      const Dof& d = m.dofs()[static_cast<size_t>(m.dofIndex(dof))];
+      q[m.dofIndex(dof)] = std::uniform_real_distribution<double>(d.lower, d.upper)(rng);
+    }
+    const double kg = std::uniform_real_distribution<double>(0.0, 12.0)(rng);
+    const std::vector<ExternalLoad> loads = { massAtSite(m, "r_grip", kg) };
+    const HoldResult all = holdPosture(m, passive, q, feet, loads, 60.0, 0.0, scratch, true);
+    const HoldResult some = holdPosture(m, passive, q, feet, loads, 60.0, 0.0, scratch, false);
+    CAPTURE(trial, kg);
+    CHECK(some.weakest == all.weakest);
+    CHECK(some.weakestEndurance == all.weakestEndurance);
+    CHECK(some.maxFatigue == all.maxFatigue);
+    CHECK(some.mostFatigued == all.mostFatigued);
+    // The skipped ones are NaN, the computed ones the same as with all of them.
+    int skipped = 0;
+    for (size_t h = 0; h < all.endurance.size(); ++h) {
+      if (std::isnan(some.endurance[h]))
+        ++skipped;
+      else
+        CHECK(some.endurance[h] == all.endurance[h]);
+      CHECK(all.endurance[h] >= all.weakestEndurance);
+    }
+    CHECK(skipped > 0);
+  }
 }
