@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <random>
 
 namespace fik {
@@ -118,11 +119,6 @@ struct IKSolver::Row
   double dot(const Eigen::VectorXd& x) const { return bound >= 0 ? sign * x[bound] : c.dot(x); }
 };
 
-IKSolver::IKSolver(const Model& model, SolverOptions options)
-  : model_(model), options_(options), data_(model)
-{
-}
-
 namespace {
 
 /// The null space left by the working set and the levels above, kept as an orthonormal basis W
@@ -133,7 +129,15 @@ struct NullSpace
 {
   Eigen::MatrixXd W;
   Eigen::Index k = 0;
-  explicit NullSpace(Eigen::Index n) : W(n, n) {}
+  explicit NullSpace(Eigen::Index n = 0) : W(n, n) {}
+  /// Back to the whole space of n DOFs (keeps the storage).
+  void reset(Eigen::Index n)
+  {
+    if (W.rows() != n)
+      W.resize(n, n);
+    k = 0;
+    allTaken = false;
+  }
   Eigen::Index dim() const { return W.rows(); }
   bool full() const { return k >= W.rows(); }
   /// P x
@@ -320,6 +324,25 @@ struct LevelSolver
   }
 };
 
+} // namespace
+
+/// The working memory of step(), kept between calls so that an iteration allocates little.
+struct IKSolver::Workspace
+{
+  NullSpace P;
+  LevelSolver level;
+  Eigen::VectorXd dq, delta, candidate, restore, savedDq, e;
+};
+
+IKSolver::IKSolver(const Model& model, SolverOptions options)
+  : model_(model), options_(options), data_(model), ws_(std::make_unique<Workspace>())
+{
+}
+
+IKSolver::~IKSolver() = default;
+
+namespace {
+
 /// Puts one constraint row (c dq = r) into the working set at the current point of the
 /// recursion: dq moves onto it within the null space P of everything above, and P loses its
 /// direction. Returns false when P leaves the row no freedom (it is then left out).
@@ -467,9 +490,17 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       row.norm = row.c.norm();
 
   // Initialization with the equalities (seed §5.2.2): dq0 = C+ (b - C q), P = I - C+ C.
-  Eigen::VectorXd dq = Eigen::VectorXd::Zero(na), delta(na), candidate(na);
-  NullSpace P(na);
-  Eigen::VectorXd restore = Eigen::VectorXd::Zero(na); // the equalities' own increment
+  Workspace& ws = *ws_;
+  Eigen::VectorXd& dq = ws.dq;
+  Eigen::VectorXd& delta = ws.delta;
+  Eigen::VectorXd& candidate = ws.candidate;
+  Eigen::VectorXd& restore = ws.restore; // the equalities' own increment
+  dq.setZero(na);
+  delta.resize(na);
+  candidate.resize(na);
+  restore.setZero(na);
+  NullSpace& P = ws.P;
+  P.reset(na);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
   std::vector<char> inSet(rows.size(), 0);
   {
@@ -554,7 +585,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
   }
   const double errorScale = inSolve_ ? options_.dampingErrorScale : 0.0;
-  LevelSolver level;
+  LevelSolver& level = ws.level;
   // Warm start (solve() only): the joint limits that joined the working set at a level in
   // the previous iteration, and whose joint still sits on that limit, join it again before
   // the level is solved, instead of one solve of the level each. A warm limit that the level
@@ -568,7 +599,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     if (warm) {
       std::vector<std::pair<size_t, Eigen::Index>> spec; // row, its column of W (-1: none)
       const Eigen::Index savedK = P.k;
-      const Eigen::VectorXd savedDq = dq;
+      Eigen::VectorXd& savedDq = ws.savedDq;
+      savedDq = dq;
       for (const auto& [code, at] : warmLimits_) {
         if (at != static_cast<int>(l))
           continue;

@@ -20,6 +20,7 @@
 #include "IK/Task.h"
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,9 @@ class IKSolver
 {
 public:
   explicit IKSolver(const Model& model, SolverOptions options = {});
+  ~IKSolver();
+  IKSolver(const IKSolver&) = delete;
+  IKSolver& operator=(const IKSolver&) = delete;
 
   /// One iteration: advances simulated time by dt and moves q (in place; with a fixed root
   /// its base coordinates are rewritten to match). Joint speeds stay below
@@ -183,6 +187,7 @@ public:
 
 private:
   struct Row;
+  struct Workspace;
   SolveReport solveOnce(const IKProblem& problem, Eigen::VectorXd& q);
   void kinematics(const IKProblem& problem, const Eigen::VectorXd& q);
   const Model& model_;
@@ -195,6 +200,7 @@ private:
   /// solve(): the joint limits of the last iteration's working set (row offset among the
   /// limit rows, level at which it joined), for the warm start of the next iteration.
   std::vector<std::pair<int, int>> warmLimits_;
+  std::unique_ptr<Workspace> ws_; ///< step()'s working memory
 };
 
 /// True when p lies inside the convex polygon shrunk by margin (any vertex order).
