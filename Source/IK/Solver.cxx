@@ -553,21 +553,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
     return worst;
   };
-  auto rowName = [&](size_t i) -> std::string {
-    switch (rows[i].kind) {
-      case Row::User:
-        return pb.constraints[static_cast<size_t>(rows[i].index)].name;
-      case Row::Upper:
-      case Row::Lower:
-        return model_.dofs()[static_cast<size_t>(rows[i].index)].name +
-               (rows[i].kind == Row::Upper ? " upper limit" : " lower limit");
-      case Row::Support:
-        return "support " + model_.segments()[static_cast<size_t>(rows[i].index)].name;
-      case Row::Balance:
-        return "balance edge " + std::to_string(rows[i].index);
-    }
-    return "?";
-  };
+  auto rowName = [&](size_t i) { return constraintName(pb, rows[i].kind, rows[i].index); };
   rep.activeSetLoops = 0;
   // Constraints violated before any task (the equalities' initialization can cross them).
   for (size_t w;
@@ -663,9 +649,16 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       if (inSet[i] && rows[i].bound >= 0 && enteredAt[i] >= 0)
         warmLimits_.emplace_back(static_cast<int>(i - firstBound), enteredAt[i]);
   }
+  // The names of the active inequalities; solve() keeps only their ids and names those of
+  // its last iteration.
+  activeIds_.clear();
   for (size_t i = 0; i < rows.size(); ++i)
-    if (inSet[i] && !rows[i].equality)
-      rep.activeConstraints.push_back(rowName(i));
+    if (inSet[i] && !rows[i].equality) {
+      if (inSolve_)
+        activeIds_.emplace_back(rows[i].kind, rows[i].index);
+      else
+        rep.activeConstraints.push_back(rowName(i));
+    }
 
   // Bounded step: per-iteration clamp and joint speed limit. The equalities' own increment
   // (restoring the supports from their linearization error, tiny) is always taken whole; the
@@ -705,6 +698,23 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   forwardKinematics(model_, data_, q, pb.root);
   q = data_.q;
   return rep;
+}
+
+std::string IKSolver::constraintName(const IKProblem& pb, int kind, int index) const
+{
+  switch (static_cast<Row::Kind>(kind)) {
+    case Row::User:
+      return pb.constraints[static_cast<size_t>(index)].name;
+    case Row::Upper:
+    case Row::Lower:
+      return model_.dofs()[static_cast<size_t>(index)].name +
+             (kind == Row::Upper ? " upper limit" : " lower limit");
+    case Row::Support:
+      return "support " + model_.segments()[static_cast<size_t>(index)].name;
+    case Row::Balance:
+      return "balance edge " + std::to_string(index);
+  }
+  return "?";
 }
 
 void IKSolver::kinematics(const IKProblem& pb, const Eigen::VectorXd& q)
@@ -831,6 +841,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   int noProgress = 0;
   double best = std::numeric_limits<double>::infinity();
   StepReport last;
+  std::vector<std::pair<int, int>> lastIds; // active inequalities of the last iteration
   StopReason reason = StopReason::IterationCap;
   auto requiredMet = [&](const SolveReport& r) {
     for (size_t i = 0; i < r.tasks.size(); ++i)
@@ -889,6 +900,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     const Eigen::VectorXd before = q;
     const double topBefore = topResidual(rep), promised = topPromise(rep);
     last = step(pb, q, options_.dt);
+    lastIds = activeIds_;
     if (!last.feasible) {
       reason = StopReason::Infeasible;
       ++it;
@@ -963,7 +975,9 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   SolveReport out = rep;
   out.reason = reason;
   out.iterations = it;
-  out.activeConstraints = last.activeConstraints;
+  out.activeConstraints.clear();
+  for (const auto& [kind, index] : lastIds)
+    out.activeConstraints.push_back(constraintName(pb, kind, index));
   if (reason == StopReason::Infeasible)
     out.conflict = last.conflict;
   return out;

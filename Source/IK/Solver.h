@@ -200,7 +200,9 @@ private:
   /// solve(): the joint limits of the last iteration's working set (row offset among the
   /// limit rows, level at which it joined), for the warm start of the next iteration.
   std::vector<std::pair<int, int>> warmLimits_;
-  std::unique_ptr<Workspace> ws_; ///< step()'s working memory
+  std::unique_ptr<Workspace> ws_;              ///< step()'s working memory
+  std::vector<std::pair<int, int>> activeIds_; ///< step(): active inequalities (kind, index)
+  std::string constraintName(const IKProblem& pb, int kind, int index) const;
 };
 
 /// True when p lies inside the convex polygon shrunk by margin (any vertex order).
