@@ -332,6 +332,7 @@ struct IKSolver::Workspace
   NullSpace P;
   LevelSolver level;
   Eigen::VectorXd dq, delta, candidate, restore, savedDq, e;
+  Eigen::VectorXd q0, move; ///< the last step's start and its scaled task part
 };
 
 IKSolver::IKSolver(const Model& model, SolverOptions options)
@@ -686,6 +687,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   if (std::isfinite(options_.maxJointSpeed) && dt > 0)
     limitScale(options_.maxJointSpeed * dt, true);
   dq = restore + scale * rest;
+  ws.q0 = q;
+  ws.move = scale * rest;
   for (Eigen::Index j = 0; j < na; ++j) {
     const int k = act[static_cast<size_t>(j)];
     q[k] += dq[j];
@@ -698,6 +701,23 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   forwardKinematics(model_, data_, q, pb.root);
   q = data_.q;
   return rep;
+}
+
+void IKSolver::shorten(const IKProblem& pb, Eigen::VectorXd& q, double alpha)
+{
+  const Workspace& ws = *ws_;
+  q = ws.q0;
+  for (size_t j = 0; j < pb.activeDofs.size(); ++j) {
+    const int k = pb.activeDofs[j];
+    const Eigen::Index jj = static_cast<Eigen::Index>(j);
+    q[k] += ws.restore[jj] + alpha * ws.move[jj];
+    if (pb.jointLimits) {
+      const Dof& dof = model_.dofs()[static_cast<size_t>(k)];
+      q[k] = std::min(std::max(q[k], dof.lower), dof.upper);
+    }
+  }
+  forwardKinematics(model_, data_, q, pb.root);
+  q = data_.q;
 }
 
 std::string IKSolver::constraintName(const IKProblem& pb, int kind, int index) const
@@ -909,21 +929,37 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     }
     rep = evaluate(pb, q);
     const double next = merit(pb, rep);
+    double next2 = next, promise = promised;
     if (next > current && taskScale_ > options_.minTaskScale) {
-      q = before; // worse: take the step back and ask the tasks for less
-      taskScale_ *= 0.5;
-      optionalScale_ *= 0.5;
-      rep = evaluate(pb, q);
-      continue;
+      // Worse: first try shorter steps along the same direction (uniform scaling keeps the
+      // priorities and the satisfied inequalities; it costs a forward kinematics, not a step).
+      bool shorter = false;
+      for (double alpha = 0.5; options_.backtrack && alpha >= 0.25 && !shorter; alpha *= 0.5) {
+        shorten(pb, q, alpha);
+        rep = evaluate(pb, q);
+        next2 = merit(pb, rep);
+        if (next2 <= current) {
+          shorter = true;
+          taskScale_ = std::max(options_.minTaskScale, taskScale_ * alpha);
+          promise *= alpha;
+        }
+      }
+      if (!shorter) {
+        q = before; // take the step back and ask the tasks for less
+        taskScale_ *= 0.5;
+        optionalScale_ *= 0.5;
+        rep = evaluate(pb, q);
+        continue;
+      }
     }
-    current = next;
+    current = next2;
     taskScale_ = std::min(1.0, taskScale_ * 1.5);
     // The optional tasks move the body in the top level's null space, to first order only:
     // large null-space steps cost the top level second-order errors that it then chases. When
     // the top level got less than half of what its linearization promised, the optional tasks
     // are asked for less; when it got it, for more again.
     if (options_.optionalTaskDamping) {
-      if (topBefore - topResidual(rep) < 0.5 * promised)
+      if (topBefore - topResidual(rep) < 0.5 * promise)
         optionalScale_ *= 0.5;
       else
         optionalScale_ = std::min(1.0, optionalScale_ * 1.5);

@@ -85,6 +85,9 @@ struct SolverOptions
   /// halved (down to this fraction); good steps let them grow back (a simple trust region
   /// that stops the active set from chattering).
   double minTaskScale = 1.0 / 64.0;
+  /// solve(): before a worse step is taken back, it is tried at half and a quarter of its
+  /// length (a backtracking line search along the same direction).
+  bool backtrack = true;
   /// solve(): when a solve stalls short of its required tasks, start again from this many
   /// other seeds (the start posture with the DOFs that move no support drawn at random within
   /// their limits, from a fixed-seed generator: deterministic), keeping the best answer (as
@@ -203,6 +206,8 @@ private:
   std::unique_ptr<Workspace> ws_;              ///< step()'s working memory
   std::vector<std::pair<int, int>> activeIds_; ///< step(): active inequalities (kind, index)
   std::string constraintName(const IKProblem& pb, int kind, int index) const;
+  /// Replaces the last step by alpha times its task part (its equality part whole).
+  void shorten(const IKProblem& pb, Eigen::VectorXd& q, double alpha);
 };
 
 /// True when p lies inside the convex polygon shrunk by margin (any vertex order).
