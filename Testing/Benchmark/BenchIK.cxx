@@ -20,6 +20,7 @@
 #include "Body/DefaultHuman.h"
 #include "IK/Solver.h"
 #include "IK/Strategy.h"
+#include "Kinematics/BodyVolume.h"
 #include "Kinematics/Kinematics.h"
 
 #ifdef FATIGUEIK_BENCH_HAVE_KDL
@@ -472,7 +473,8 @@ int run(int samples)
   const Eigen::VectorXd start = setup.startPosture();
   // Randomized: the right arm (clavicle to wrist) and the lumbar and thoracic spine; the legs,
   // the base, the neck and the other arm stay at the start posture, so the feet are on their
-  // supports. Configurations whose CoM leaves the balance polygon are drawn again.
+  // supports. Configurations whose CoM leaves the balance polygon, or whose grip lies inside
+  // the body (Kinematics/BodyVolume.h: a reach query refuses those), are drawn again.
   std::vector<int> bodyRandom;
   for (int k = 0; k < model.numDofs(); ++k) {
     const std::string& n = model.dofs()[static_cast<size_t>(k)].name;
@@ -489,9 +491,14 @@ int run(int samples)
     Eigen::VectorXd q = start;
     randomize(model, bodyRandom, bodyRng, q);
     fik::forwardKinematics(model, data, q);
+    const Eigen::Vector3d grip = fik::sitePosition(model, data, setup.gripSite());
+    const int hand = model.sites()[static_cast<size_t>(setup.gripSite())].segment;
     if (!fik::insideConvexPolygon(setup.supportPolygon(),
                                   Eigen::Vector2d(data.com.x(), data.com.z()),
-                                  strategy.balanceMargin)) {
+                                  strategy.balanceMargin) ||
+        fik::segmentContaining(fik::bodyCapsules(model, data),
+                               grip,
+                               { hand, model.segments()[static_cast<size_t>(hand)].parent }) >= 0) {
       if (++rejected > 100 * samples + 1000) {
         std::fprintf(stderr, "error: cannot draw balanced whole-body configurations\n");
         return 1;
@@ -608,8 +615,8 @@ int run(int samples)
   std::printf("  targets: grip point of random configurations of the right arm (clavicle to "
               "wrist) and the vl5/vt10 spine, uniform within the limits, with the legs, base, "
               "neck and left arm at the start posture;\n  configurations whose CoM leaves the "
-              "balance polygon were redrawn (%d rejected), so every target has a valid "
-              "witness posture.\n",
+              "balance polygon or whose grip lies inside the body were redrawn (%d rejected), "
+              "so every target has a valid witness posture.\n",
               rejected);
   std::printf("  seeds: cold = setup.startPosture(); warm = the target's configuration + "
               "U(-%.2f, %.2f) rad on the randomized joints, clamped to the limits.\n",
