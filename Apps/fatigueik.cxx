@@ -434,9 +434,8 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
             { "gaze_error_deg", r.gazeError * 180.0 / M_PI },
             { "max_constraint_violation", r.maxConstraintViolation },
             { "inside_body",
-              r.insideSegment >= 0
-                ? json(m.segments()[static_cast<size_t>(r.insideSegment)].name)
-                : json(nullptr) },
+              r.insideSegment >= 0 ? json(m.segments()[static_cast<size_t>(r.insideSegment)].name)
+                                   : json(nullptr) },
             { "active_constraints", active },
             { "tasks", tasks },
             { "target_m", { goal.x(), goal.y(), goal.z() } },

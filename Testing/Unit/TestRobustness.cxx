@@ -406,52 +406,44 @@ TEST_CASE("two equalities that cannot both hold end as infeasible", "[robustness
 }
 
 // A user constraint or a joint limit that the equalities (and the rows taken before it) leave
-// no freedom for ends the solve as Infeasible, naming it.
-TEST_CASE("an equality the joint limits forbid ends as infeasible", "[robustness][ik]")
+// no freedom for ends the solve as Infeasible after one iteration, naming it.
+TEST_CASE("contradictory hard constraints end as infeasible and name the culprit",
+          "[robustness][ik]")
 {
   const Model& m = human();
-  IKProblem p = pelvisFixed(m, rightArm(m));
-  p.tasks = { positionTask(m, "r_grip", Eigen::Vector3d(0.4, 1.1, 0.3), 1) };
-  // The elbow flexes to 150 degrees at most.
-  p.constraints = { onDof(m, "r_elbow_flexion", 3.0, true, "elbow at 172 degrees") };
-  Eigen::VectorXd q = m.restPosture();
-  const SolveReport r = solveBounded(m, p, q);
-  CHECK(r.reason == StopReason::Infeasible);
-  CHECK(r.conflict == "r_elbow_flexion upper limit");
-  CHECK(r.iterations == 1);
-  CHECK(r.maxConstraintViolation > 0.1);
-}
-
-TEST_CASE("an inequality that contradicts an equality ends as infeasible", "[robustness][ik]")
-{
-  const Model& m = human();
-  IKProblem p = pelvisFixed(m, rightArm(m));
-  p.tasks = { positionTask(m, "r_grip", Eigen::Vector3d(0.4, 1.1, 0.3), 1) };
-  p.constraints = { onDof(m, "r_elbow_flexion", 1.0, true, "elbow at 1.0"),
-                    onDof(m, "r_elbow_flexion", 0.5, false, "elbow at most 0.5") };
-  Eigen::VectorXd q = m.restPosture();
-  const SolveReport r = solveBounded(m, p, q);
-  CHECK(r.reason == StopReason::Infeasible);
-  CHECK(r.conflict == "elbow at most 0.5");
-  CHECK(r.iterations == 1);
-  CHECK(r.maxConstraintViolation > 0.1);
-}
-
-TEST_CASE("contradictory inequalities end as infeasible", "[robustness][ik]")
-{
-  const Model& m = human();
-  IKProblem p = pelvisFixed(m, rightArm(m));
-  p.tasks = { positionTask(m, "r_grip", Eigen::Vector3d(0.4, 1.1, 0.3), 1) };
-  LinearConstraint below = onDof(m, "r_elbow_flexion", 0.5, false, "elbow at most 0.5");
   LinearConstraint above = onDof(m, "r_elbow_flexion", -1.0, false, "elbow at least 1.0");
   above.c = -above.c; // -q <= -1
-  p.constraints = { below, above };
-  Eigen::VectorXd q = m.restPosture();
-  const SolveReport r = solveBounded(m, p, q);
-  CHECK(r.reason == StopReason::Infeasible);
-  CHECK(r.conflict == "elbow at most 0.5");
-  CHECK(r.iterations == 1);
-  CHECK(r.maxConstraintViolation > 0.1);
+  struct Case
+  {
+    const char* what;
+    std::vector<LinearConstraint> constraints;
+    std::string conflict;
+  };
+  const std::vector<Case> cases = {
+    // The elbow flexes to 150 degrees at most.
+    { "an equality the joint limits forbid",
+      { onDof(m, "r_elbow_flexion", 3.0, true, "elbow at 172 degrees") },
+      "r_elbow_flexion upper limit" },
+    { "an inequality that contradicts an equality",
+      { onDof(m, "r_elbow_flexion", 1.0, true, "elbow at 1.0"),
+        onDof(m, "r_elbow_flexion", 0.5, false, "elbow at most 0.5") },
+      "elbow at most 0.5" },
+    { "contradictory inequalities",
+      { onDof(m, "r_elbow_flexion", 0.5, false, "elbow at most 0.5"), above },
+      "elbow at most 0.5" },
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    IKProblem p = pelvisFixed(m, rightArm(m));
+    p.tasks = { positionTask(m, "r_grip", Eigen::Vector3d(0.4, 1.1, 0.3), 1) };
+    p.constraints = c.constraints;
+    Eigen::VectorXd q = m.restPosture();
+    const SolveReport r = solveBounded(m, p, q);
+    CHECK(r.reason == StopReason::Infeasible);
+    CHECK(r.conflict == c.conflict);
+    CHECK(r.iterations == 1);
+    CHECK(r.maxConstraintViolation > 0.1);
+  }
 }
 
 TEST_CASE("nearly dependent equalities give a finite answer", "[robustness][ik]")
