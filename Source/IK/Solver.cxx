@@ -232,7 +232,9 @@ struct LevelSolver
         if (J.col(j).squaredNorm() > 0)
           nz.push_back(j);
       const Eigen::Index nn = static_cast<Eigen::Index>(nz.size());
-      if (nn < J.cols()) {
+      if (nn == 0) {
+        return; // J = 0: so is J P
+      } else if (nn < J.cols()) {
         Jn.resize(J.rows(), nn);
         Wn.resize(nn, P.k);
         for (Eigen::Index i = 0; i < nn; ++i) {
