@@ -135,6 +135,15 @@ void requireExtension(const std::string& option, const std::string& path, const 
     throw UsageError(option + " '" + path + "' must end in " + ext);
 }
 
+/// The same for an optional output: nothing to check when the option was not given.
+void requireExtensionIfGiven(const std::string& option,
+                             const std::string& path,
+                             const std::string& ext)
+{
+  if (!path.empty())
+    requireExtension(option, path, ext);
+}
+
 /// The output files of the running subcommand: each is checked before any work is done, and
 /// the ones this run created are removed again when it fails, so that a failed run leaves no
 /// output (and no half set of outputs) behind.
@@ -201,8 +210,7 @@ int cmdModel(const std::string& name, const std::vector<std::string>& args)
   if (!parse(
         name, "[options]\n\nSummarizes a body model; -o writes it as a model file.", d, args, vm))
     return 0;
-  if (!output.empty())
-    requireExtension("--output", output, ".json");
+  requireExtensionIfGiven("--output", output, ".json");
   prepareOutputs({ output });
   const fik::Model m = body.load(vm);
   const fik::ModelSummary s = fik::summarize(m);
@@ -271,8 +279,7 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
              vm))
     return 0;
   requireExtension("--output", output, ".vtp");
-  if (!png.empty())
-    requireExtension("--png", png, ".png");
+  requireExtensionIfGiven("--png", png, ".png");
   prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   Eigen::VectorXd q = m.zeroPosture();
@@ -392,10 +399,8 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
   const Eigen::Vector3d goal = parsePoint("--target", target);
   if (!(tolerance > 0) || !std::isfinite(tolerance) || tolerance > 1)
     throw UsageError("--tolerance must be in (0, 1] m");
-  if (!output.empty())
-    requireExtension("--output", output, ".vtp");
-  if (!png.empty())
-    requireExtension("--png", png, ".png");
+  requireExtensionIfGiven("--output", output, ".vtp");
+  requireExtensionIfGiven("--png", png, ".png");
   prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   const fik::Strategy st = fik::loadStrategy(strategy);
@@ -582,10 +587,8 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     sample = duration > 0 ? duration / 200.0 : 0.0;
   if (duration > 0 && duration / sample > 1e6)
     throw UsageError("--sample is too small: more than a million samples");
-  if (!plot.empty())
-    requireExtension("--plot", plot, ".png");
-  if (!output.empty())
-    requireExtension("--output", output, ".vtp");
+  requireExtensionIfGiven("--plot", plot, ".png");
+  requireExtensionIfGiven("--output", output, ".vtp");
   prepareOutputs({ csv, plot, output });
 
   const fik::Model m = body.load(vm);
@@ -830,10 +833,8 @@ int cmdSimulate(const std::string& name, const std::vector<std::string>& args)
     positiveFinite("--dt", dt);
   if (vm.count("tonus") && (!std::isfinite(tonus) || tonus < 0 || tonus > 1))
     throw UsageError("--tonus must be in [0, 1]");
-  if (!output.empty())
-    requireExtension("--output", output, ".pvd");
-  if (!plot.empty())
-    requireExtension("--plot", plot, ".png");
+  requireExtensionIfGiven("--output", output, ".pvd");
+  requireExtensionIfGiven("--plot", plot, ".png");
   prepareOutputs({ output, csv, plot });
   if (!output.empty())
     outputs().add(pvdFramesDir(output), true);
@@ -1028,8 +1029,7 @@ int cmdReach(const std::string& name, const std::vector<std::string>& args)
              vm))
     return 0;
   requireExtension("--output", output, ".vtu");
-  if (!png.empty())
-    requireExtension("--png", png, ".png");
+  requireExtensionIfGiven("--png", png, ".png");
   positiveFinite("--load", load, true);
   positiveFinite("--hold", hold, true);
   if (threads < 0)

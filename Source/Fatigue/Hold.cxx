@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <unordered_map>
 
 namespace fik {
 
@@ -56,14 +58,17 @@ HoldResult holdPosture(const Model& model,
   // Without allEndurances: per muscle group, the most loaded half-joint (ties: the first).
   std::vector<char> needed(static_cast<size_t>(nh), 1);
   if (!allEndurances) {
+    // One pass: the most loaded half-joint of each group; an overloaded one (endurance 0, no
+    // integration) is always kept, so that ties at 0 resolve as with all of them.
+    std::unordered_map<std::string, int> most;
+    for (int h = 0; h < nh; ++h) {
+      const auto [it, fresh] = most.emplace(model.halfJoint(h).group, h);
+      if (!fresh && r.loads.targetLoad[h] > r.loads.targetLoad[it->second])
+        it->second = h;
+    }
     for (int h = 0; h < nh; ++h)
-      for (int g = 0; g < nh && needed[static_cast<size_t>(h)] && r.loads.targetLoad[h] < 1.0;
-           ++g) // an overloaded one (endurance 0, no integration) is always kept: ties at 0
-        if (g != h && model.halfJoint(g).group == model.halfJoint(h).group) {
-          const double a = r.loads.targetLoad[g], b = r.loads.targetLoad[h];
-          if (a > b || (a == b && g < h))
-            needed[static_cast<size_t>(h)] = 0;
-        }
+      needed[static_cast<size_t>(h)] =
+        r.loads.targetLoad[h] >= 1.0 || most.at(model.halfJoint(h).group) == h;
   }
   for (int h = 0; h < nh; ++h) {
     const double TL = r.loads.targetLoad[h];

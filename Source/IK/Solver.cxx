@@ -149,17 +149,6 @@ struct NullSpace
       return Eigen::VectorXd::Zero(x.size());
     return x - W.leftCols(k) * (W.leftCols(k).transpose() * x);
   }
-  /// J P
-  Eigen::MatrixXd rows(const Eigen::MatrixXd& J) const
-  {
-    if (k == 0)
-      return J;
-    if (allTaken)
-      return Eigen::MatrixXd::Zero(J.rows(), J.cols());
-    // Small products: coefficient-wise (lazy) evaluation beats the blocked GEMM kernels.
-    const Eigen::MatrixXd JW = J.lazyProduct(W.leftCols(k));
-    return J - JW.lazyProduct(W.leftCols(k).transpose());
-  }
   /// Removes the unit direction u (already in the null space).
   void take(const Eigen::VectorXd& u)
   {
