@@ -1,5 +1,6 @@
 #include "Kinematics/Kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fik {
@@ -31,46 +32,96 @@ void applyDof(const Dof& dof, double value, Eigen::Isometry3d& T)
     T.rotate(Eigen::AngleAxisd(value, dof.axis));
 }
 
-void finishMassProperties(const Model& model, Data& data)
+/// Places segment s from its parent's frame in `pose` (the base joint from the identity), and
+/// its DOFs' axes and centres, in the frame `pose` is expressed in.
+void placeSegment(const Model& model,
+                  const Eigen::VectorXd& q,
+                  int s,
+                  std::vector<Eigen::Isometry3d>& pose,
+                  std::vector<Eigen::Vector3d>& axis,
+                  std::vector<Eigen::Vector3d>& centre)
+{
+  const auto us = static_cast<size_t>(s);
+  const Joint& jt = model.joints()[us];
+  const int parent = model.segments()[us].parent;
+  Eigen::Isometry3d T =
+    parent < 0 ? Eigen::Isometry3d::Identity() : pose[static_cast<size_t>(parent)];
+  T.translate(jt.offset);
+  for (int k = jt.firstDof; k < jt.firstDof + jt.numDofs; ++k) {
+    const auto uk = static_cast<size_t>(k);
+    centre[uk] = T.translation();
+    axis[uk] = T.linear() * model.dofs()[uk].axis;
+    applyDof(model.dofs()[uk], q[k], T);
+  }
+  pose[us] = T;
+}
+
+/// Subtree mass moments (into `moment`) and the CoM from the segment frames `pose`, in their
+/// frame. With `only`, just the flagged segments' moments are summed again (the segments
+/// whose subtree moved), with the same operations in the same order as for all of them.
+void finishMassProperties(const Model& model,
+                          Data& data,
+                          const std::vector<Eigen::Isometry3d>& pose,
+                          std::vector<Eigen::Vector3d>& moment,
+                          const std::vector<char>* only = nullptr)
 {
   const auto& segs = model.segments();
+  auto in = [&](size_t s) { return !only || (*only)[s]; };
   for (int s = model.numSegments() - 1; s >= 0; --s) {
     const auto us = static_cast<size_t>(s);
-    data.subtreeMoment[us] = Eigen::Vector3d::Zero();
+    if (in(us))
+      moment[us] = Eigen::Vector3d::Zero();
   }
   for (int s = model.numSegments() - 1; s >= 0; --s) {
     const auto us = static_cast<size_t>(s);
-    data.subtreeMoment[us] += segs[us].mass * (data.pose[us] * segs[us].com);
-    if (segs[us].parent >= 0)
-      data.subtreeMoment[static_cast<size_t>(segs[us].parent)] += data.subtreeMoment[us];
+    if (in(us))
+      moment[us] += segs[us].mass * (pose[us] * segs[us].com);
+    if (segs[us].parent >= 0 && in(static_cast<size_t>(segs[us].parent)))
+      moment[static_cast<size_t>(segs[us].parent)] += moment[us];
   }
-  data.com = data.subtreeMoment[0] / model.totalMass();
+  data.com = moment[0] / model.totalMass();
+}
+
+/// The world mass moments and CoM from the raw ones by the root correction (the flagged
+/// segments only, with `only`).
+void correctMassProperties(const Model& model, Data& data, const std::vector<char>* only = nullptr)
+{
+  const Eigen::Isometry3d& C = data.rootCorrection;
+  for (int s = 0; s < model.numSegments(); ++s) {
+    const auto us = static_cast<size_t>(s);
+    if (only && !(*only)[us])
+      continue;
+    Eigen::Vector3d& m = data.subtreeMoment[us];
+    m = C.linear() * data.rawMoment[us];
+    m += data.subtreeMass[us] * C.translation();
+  }
+  data.com = C * data.com;
+}
+
+/// World frame, axes and centres of segment s from its raw ones and the root correction.
+void correctSegment(const Model& model, Data& data, int s)
+{
+  const auto us = static_cast<size_t>(s);
+  const Eigen::Isometry3d& C = data.rootCorrection;
+  data.pose[us] = C * data.rawPose[us];
+  const Joint& jt = model.joints()[us];
+  for (int k = jt.firstDof; k < jt.firstDof + jt.numDofs; ++k) {
+    const auto uk = static_cast<size_t>(k);
+    data.centre[uk] = C * data.rawCentre[uk];
+    data.axis[uk] = C.linear() * data.rawAxis[uk];
+  }
 }
 
 } // namespace
 
 void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q)
 {
-  const auto& joints = model.joints();
-  const auto& dofs = model.dofs();
-  const auto& segs = model.segments();
   data.q = q;
   data.root = Root{};
-  for (int s = 0; s < model.numSegments(); ++s) {
-    const auto us = static_cast<size_t>(s);
-    const Joint& jt = joints[us];
-    Eigen::Isometry3d T = segs[us].parent < 0 ? Eigen::Isometry3d::Identity()
-                                              : data.pose[static_cast<size_t>(segs[us].parent)];
-    T.translate(jt.offset);
-    for (int k = jt.firstDof; k < jt.firstDof + jt.numDofs; ++k) {
-      const auto uk = static_cast<size_t>(k);
-      data.centre[uk] = T.translation();
-      data.axis[uk] = T.linear() * dofs[uk].axis;
-      applyDof(dofs[uk], q[k], T);
-    }
-    data.pose[us] = T;
-  }
-  finishMassProperties(model, data);
+  for (int s = 0; s < model.numSegments(); ++s)
+    placeSegment(model, q, s, data.pose, data.axis, data.centre);
+  finishMassProperties(model, data, data.pose, data.subtreeMoment);
+  data.fkDone = true;
 }
 
 Eigen::Matrix<double, 6, 1> baseCoordinates(const Model& model, const Eigen::Isometry3d& pelvisPose)
@@ -92,26 +143,83 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q,
     forwardKinematics(model, data, q);
     return;
   }
-  Eigen::VectorXd q0 = q;
-  q0.head<Model::kBaseDofs>().setZero();
-  forwardKinematics(model, data, q0);
-  // Rigid correction that moves the root segment onto its fixed pose, applied to everything.
-  const Eigen::Isometry3d C = root.pose * data.pose[static_cast<size_t>(root.segment)].inverse();
-  for (auto& T : data.pose)
-    T = C * T;
-  for (int k = 0; k < model.numDofs(); ++k) {
-    const auto uk = static_cast<size_t>(k);
-    data.centre[uk] = C * data.centre[uk];
-    data.axis[uk] = C.linear() * data.axis[uk];
-  }
-  for (auto& m : data.subtreeMoment)
-    m = C.linear() * m;
+  // The body placed by its joint angles (base coordinates zero), then the rigid correction
+  // that moves the root segment onto its fixed pose, applied to everything.
+  data.q = q;
+  data.q.head<Model::kBaseDofs>().setZero();
+  const auto ns = static_cast<size_t>(model.numSegments());
+  const auto nd = static_cast<size_t>(model.numDofs());
+  data.rawPose.resize(ns);
+  data.rawAxis.resize(nd);
+  data.rawCentre.resize(nd);
+  data.rawMoment.resize(ns);
   for (int s = 0; s < model.numSegments(); ++s)
-    data.subtreeMoment[static_cast<size_t>(s)] +=
-      data.subtreeMass[static_cast<size_t>(s)] * C.translation();
-  data.com = C * data.com;
+    placeSegment(model, data.q, s, data.rawPose, data.rawAxis, data.rawCentre);
+  finishMassProperties(model, data, data.rawPose, data.rawMoment);
+  data.rootCorrection = root.pose * data.rawPose[static_cast<size_t>(root.segment)].inverse();
+  for (int s = 0; s < model.numSegments(); ++s)
+    correctSegment(model, data, s);
+  correctMassProperties(model, data);
   data.q.head<Model::kBaseDofs>() = baseCoordinates(model, data.pose[0]);
   data.root = root;
+  data.fkDone = true;
+}
+
+void updateForwardKinematics(const Model& model,
+                             Data& data,
+                             const Eigen::VectorXd& q,
+                             const Root& root)
+{
+  const bool floating = root.floating();
+  if (!data.fkDone || data.q.size() != q.size() || data.root.segment != root.segment ||
+      (!floating && !(data.root.pose.matrix() == root.pose.matrix()))) {
+    forwardKinematics(model, data, q, root);
+    return;
+  }
+  // Segments below a changed DOF (a fixed root ignores q's base coordinates). Segments come
+  // parents first.
+  const int ns = model.numSegments();
+  const int first = floating ? 0 : Model::kBaseDofs;
+  if ((q.tail(q.size() - first).array() == data.q.tail(q.size() - first).array()).all())
+    return; // the same posture (the solver asks again after each step)
+  // The changed DOFs mark their segments, and those mark their descendants.
+  data.dirty.assign(static_cast<size_t>(ns), 0);
+  for (int k = first; k < q.size(); ++k)
+    if (!(q[k] == data.q[k])) { // NaN counts as a change
+      const int joint = model.dofs()[static_cast<size_t>(k)].joint;
+      data.dirty[static_cast<size_t>(model.joints()[static_cast<size_t>(joint)].child)] = 1;
+    }
+  for (int s = 1; s < ns; ++s) {
+    const int parent = model.segments()[static_cast<size_t>(s)].parent;
+    if (parent >= 0 && data.dirty[static_cast<size_t>(parent)])
+      data.dirty[static_cast<size_t>(s)] = 1;
+  }
+  if (!floating && data.dirty[static_cast<size_t>(root.segment)]) {
+    forwardKinematics(model, data, q, root); // the root correction changes: everything moves
+    return;
+  }
+  data.q.tail(q.size() - first) = q.tail(q.size() - first);
+  // The mass moments change for the moved segments and their ancestors.
+  data.moved = data.dirty;
+  for (int s = ns - 1; s > 0; --s) {
+    const int parent = model.segments()[static_cast<size_t>(s)].parent;
+    if (parent >= 0 && data.moved[static_cast<size_t>(s)])
+      data.moved[static_cast<size_t>(parent)] = 1;
+  }
+  if (floating) {
+    for (int s = 0; s < ns; ++s)
+      if (data.dirty[static_cast<size_t>(s)])
+        placeSegment(model, data.q, s, data.pose, data.axis, data.centre);
+    finishMassProperties(model, data, data.pose, data.subtreeMoment, &data.moved);
+    return;
+  }
+  for (int s = 0; s < ns; ++s)
+    if (data.dirty[static_cast<size_t>(s)]) {
+      placeSegment(model, data.q, s, data.rawPose, data.rawAxis, data.rawCentre);
+      correctSegment(model, data, s);
+    }
+  finishMassProperties(model, data, data.rawPose, data.rawMoment, &data.moved);
+  correctMassProperties(model, data, &data.moved);
 }
 
 Root fixSegment(const Data& data, int segment)
@@ -142,66 +250,116 @@ int motionSign(const Model& model, const Data& data, int dof, int segment)
   return moves == rootMoves ? 0 : (moves ? 1 : -1);
 }
 
+namespace {
+
+/// Column k of the point Jacobian.
+Eigen::Vector3d pointColumn(const Model& model,
+                            const Data& data,
+                            int segment,
+                            const Eigen::Vector3d& p,
+                            int k)
+{
+  const int sign = motionSign(model, data, k, segment);
+  if (sign == 0)
+    return Eigen::Vector3d::Zero();
+  const auto uk = static_cast<size_t>(k);
+  if (model.dofs()[uk].type == DofType::Prismatic)
+    return sign * data.axis[uk];
+  return sign * data.axis[uk].cross(p - data.centre[uk]);
+}
+
+/// Column k of the angular Jacobian.
+Eigen::Vector3d angularColumn(const Model& model, const Data& data, int segment, int k)
+{
+  const auto uk = static_cast<size_t>(k);
+  if (model.dofs()[uk].type == DofType::Prismatic)
+    return Eigen::Vector3d::Zero();
+  const int sign = motionSign(model, data, k, segment);
+  return sign == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(sign * data.axis[uk]);
+}
+
+/// Column k of the CoM Jacobian.
+Eigen::Vector3d comColumn(const Model& model, const Data& data, int k)
+{
+  const auto uk = static_cast<size_t>(k);
+  const Dof& dof = model.dofs()[uk];
+  const double M = model.totalMass();
+  const int child = model.joints()[static_cast<size_t>(dof.joint)].child;
+  const auto uc = static_cast<size_t>(child);
+  // The moving part: the child's subtree, or its complement when the root is inside it.
+  double m = data.subtreeMass[uc];
+  Eigen::Vector3d moment = data.subtreeMoment[uc];
+  double sign = 1.0;
+  if (!data.root.floating() && model.isAncestorOrSelf(child, data.root.segment)) {
+    m = M - m;
+    moment = data.subtreeMoment[0] - moment;
+    sign = -1.0;
+  }
+  if (m <= 0.0)
+    return Eigen::Vector3d::Zero();
+  if (dof.type == DofType::Prismatic)
+    return sign * (m / M) * data.axis[uk];
+  return sign * data.axis[uk].cross(moment - m * data.centre[uk]) / M;
+}
+
+} // namespace
+
 void pointJacobian(const Model& model,
                    const Data& data,
                    int segment,
                    const Eigen::Vector3d& p,
                    Eigen::MatrixXd& J)
 {
-  J.setZero(3, model.numDofs());
-  const auto& dofs = model.dofs();
-  for (int k = 0; k < model.numDofs(); ++k) {
-    const int sign = motionSign(model, data, k, segment);
-    if (sign == 0)
-      continue;
-    const auto uk = static_cast<size_t>(k);
-    if (dofs[uk].type == DofType::Prismatic)
-      J.col(k) = sign * data.axis[uk];
-    else
-      J.col(k) = sign * data.axis[uk].cross(p - data.centre[uk]);
-  }
+  J.resize(3, model.numDofs());
+  for (int k = 0; k < model.numDofs(); ++k)
+    J.col(k) = pointColumn(model, data, segment, p, k);
+}
+
+void pointJacobian(const Model& model,
+                   const Data& data,
+                   int segment,
+                   const Eigen::Vector3d& p,
+                   const std::vector<int>& dofs,
+                   Eigen::MatrixXd& J)
+{
+  J.resize(3, static_cast<Eigen::Index>(dofs.size()));
+  for (size_t j = 0; j < dofs.size(); ++j)
+    J.col(static_cast<Eigen::Index>(j)) = pointColumn(model, data, segment, p, dofs[j]);
 }
 
 void angularJacobian(const Model& model, const Data& data, int segment, Eigen::MatrixXd& J)
 {
-  J.setZero(3, model.numDofs());
-  const auto& dofs = model.dofs();
-  for (int k = 0; k < model.numDofs(); ++k) {
-    const auto uk = static_cast<size_t>(k);
-    if (dofs[uk].type == DofType::Prismatic)
-      continue;
-    const int sign = motionSign(model, data, k, segment);
-    if (sign != 0)
-      J.col(k) = sign * data.axis[uk];
-  }
+  J.resize(3, model.numDofs());
+  for (int k = 0; k < model.numDofs(); ++k)
+    J.col(k) = angularColumn(model, data, segment, k);
+}
+
+void angularJacobian(const Model& model,
+                     const Data& data,
+                     int segment,
+                     const std::vector<int>& dofs,
+                     Eigen::MatrixXd& J)
+{
+  J.resize(3, static_cast<Eigen::Index>(dofs.size()));
+  for (size_t j = 0; j < dofs.size(); ++j)
+    J.col(static_cast<Eigen::Index>(j)) = angularColumn(model, data, segment, dofs[j]);
 }
 
 void comJacobian(const Model& model, const Data& data, Eigen::MatrixXd& J)
 {
-  J.setZero(3, model.numDofs());
-  const auto& dofs = model.dofs();
-  const double M = model.totalMass();
-  const bool floating = data.root.floating();
-  for (int k = 0; k < model.numDofs(); ++k) {
-    const auto uk = static_cast<size_t>(k);
-    const int child = model.joints()[static_cast<size_t>(dofs[uk].joint)].child;
-    const auto uc = static_cast<size_t>(child);
-    // The moving part: the child's subtree, or its complement when the root is inside it.
-    double m = data.subtreeMass[uc];
-    Eigen::Vector3d moment = data.subtreeMoment[uc];
-    double sign = 1.0;
-    if (!floating && model.isAncestorOrSelf(child, data.root.segment)) {
-      m = M - m;
-      moment = data.subtreeMoment[0] - moment;
-      sign = -1.0;
-    }
-    if (m <= 0.0)
-      continue;
-    if (dofs[uk].type == DofType::Prismatic)
-      J.col(k) = sign * (m / M) * data.axis[uk];
-    else
-      J.col(k) = sign * data.axis[uk].cross(moment - m * data.centre[uk]) / M;
-  }
+  J.resize(3, model.numDofs());
+  for (int k = 0; k < model.numDofs(); ++k)
+    J.col(k) = comColumn(model, data, k);
+}
+
+void comJacobian(const Model& model,
+                 const Data& data,
+                 const std::vector<int>& dofs,
+                 Eigen::MatrixXd& J)
+{
+  J.resize(3, static_cast<Eigen::Index>(dofs.size()));
+  for (size_t j = 0; j < dofs.size(); ++j)
+    J.col(static_cast<Eigen::Index>(j)) = comColumn(model, data, dofs[j]);
 }
 
 } // namespace fik

@@ -47,6 +47,15 @@ struct Data
   std::vector<double> subtreeMass;            ///< kg, segment and all its descendants (constant)
   std::vector<Eigen::Vector3d> subtreeMoment; ///< sum of m * world CoM over the subtree
   Eigen::Vector3d com = Eigen::Vector3d::Zero(); ///< whole-body CoM, world (m)
+
+  /// What updateForwardKinematics() needs of the last forward kinematics: whether one ran,
+  /// and for a fixed root the segment frames, DOF axes and centres before the rigid root
+  /// correction (the body placed by its joint angles alone) and that correction.
+  bool fkDone = false;
+  std::vector<Eigen::Isometry3d> rawPose;
+  std::vector<Eigen::Vector3d> rawAxis, rawCentre, rawMoment;
+  Eigen::Isometry3d rootCorrection = Eigen::Isometry3d::Identity();
+  std::vector<char> dirty, moved; ///< scratch of updateForwardKinematics()
 };
 
 /// Forward kinematics with the floating base driven by q.
@@ -55,6 +64,16 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q)
 /// Forward kinematics with `root` fixed in the world; q's base coordinates are ignored and
 /// data.q receives the ones that put the root segment at root.pose.
 void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q, const Root& root);
+
+/// The same result as forwardKinematics(model, data, q, root), to the last bit, computed
+/// faster when data holds the forward kinematics of a posture that differs from q in a few
+/// joints (an IK iteration on an arm): only the segments below a changed DOF are placed
+/// again. Falls back to the full computation when the root changed, when a changed DOF moves
+/// the fixed root segment, or when data holds no forward kinematics yet.
+void updateForwardKinematics(const Model& model,
+                             Data& data,
+                             const Eigen::VectorXd& q,
+                             const Root& root);
 
 /// A Root that holds `segment` where the last FK put it.
 Root fixSegment(const Data& data, int segment);
@@ -80,6 +99,24 @@ void pointJacobian(const Model& model,
 void angularJacobian(const Model& model, const Data& data, int segment, Eigen::MatrixXd& J);
 /// Jacobian (3 x numDofs) of the whole-body centre of mass.
 void comJacobian(const Model& model, const Data& data, Eigen::MatrixXd& J);
+
+/// The same Jacobians restricted to some DOFs: 3 x dofs.size(), column j for DOF dofs[j] (an
+/// IK chain's active DOFs; the full ones' columns, computed alone).
+void pointJacobian(const Model& model,
+                   const Data& data,
+                   int segment,
+                   const Eigen::Vector3d& pointWorld,
+                   const std::vector<int>& dofs,
+                   Eigen::MatrixXd& J);
+void angularJacobian(const Model& model,
+                     const Data& data,
+                     int segment,
+                     const std::vector<int>& dofs,
+                     Eigen::MatrixXd& J);
+void comJacobian(const Model& model,
+                 const Data& data,
+                 const std::vector<int>& dofs,
+                 Eigen::MatrixXd& J);
 
 /// How DOF `dof` moves segment `segment` relative to the root of the last FK: +1 when the
 /// segment moves with the DOF's child side, -1 when the root is on that side instead (the

@@ -193,3 +193,77 @@ TEST_CASE("a joint rotation turns the rest of the body the other way when its ch
   CHECK(hip.x() < hip0.x() - 0.1);
   CHECK(hip.y() < hip0.y() - 0.01);
 }
+
+TEST_CASE("incremental forward kinematics equals the full computation bit for bit",
+          "[kinematics][incremental]")
+{
+  // updateForwardKinematics() places again only what a change of a few DOFs moves; it must
+  // give exactly what forwardKinematics() gives (the IK solver relies on it for results that
+  // do not depend on the postures it solved before), for any root and any changed DOFs.
+  const Model& m = human();
+  std::mt19937 rng(2026);
+  auto same = [&](const Data& a, const Data& b) {
+    bool ok = a.q.size() == b.q.size() && (a.q.array() == b.q.array()).all() &&
+              (a.com.array() == b.com.array()).all();
+    for (int s = 0; s < m.numSegments(); ++s) {
+      const auto us = static_cast<size_t>(s);
+      ok = ok && (a.pose[us].matrix().array() == b.pose[us].matrix().array()).all() &&
+           (a.subtreeMoment[us].array() == b.subtreeMoment[us].array()).all();
+    }
+    for (int k = 0; k < m.numDofs(); ++k) {
+      const auto uk = static_cast<size_t>(k);
+      ok = ok && (a.axis[uk].array() == b.axis[uk].array()).all() &&
+           (a.centre[uk].array() == b.centre[uk].array()).all();
+    }
+    return ok;
+  };
+  Data start(m);
+  forwardKinematics(m, start, test::randomPosture(m, rng));
+  for (const char* rootName : { "", "pelvis", "l_foot", "r_thigh", "r_hand" }) {
+    DYNAMIC_SECTION("root " << (*rootName ? rootName : "floating"))
+    {
+      Root root;
+      if (*rootName)
+        root = fixSegment(start, m.segmentIndex(rootName));
+      Data inc(m), full(m);
+      Eigen::VectorXd q = test::randomPosture(m, rng);
+      updateForwardKinematics(m, inc, q, root); // nothing computed yet: a full one
+      forwardKinematics(m, full, q, root);
+      REQUIRE(same(inc, full));
+      int changedRoot = 0;
+      for (int trial = 0; trial < 200; ++trial) {
+        // One to three DOFs change (sometimes none); every so often the root moves with them.
+        const int changes = std::uniform_int_distribution<int>(0, 3)(rng);
+        for (int c = 0; c < changes; ++c) {
+          const int k = std::uniform_int_distribution<int>(0, m.numDofs() - 1)(rng);
+          q[k] += std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+          if (root.floating() || k < Model::kBaseDofs)
+            continue;
+          const int child =
+            m.joints()[static_cast<size_t>(m.dofs()[static_cast<size_t>(k)].joint)].child;
+          changedRoot += m.isAncestorOrSelf(child, root.segment) ? 1 : 0;
+        }
+        updateForwardKinematics(m, inc, q, root);
+        forwardKinematics(m, full, q, root);
+        INFO("trial " << trial);
+        REQUIRE(same(inc, full));
+      }
+      if (!root.floating() && root.segment != m.segmentIndex("pelvis"))
+        CHECK(changedRoot > 0); // the fall-back to the full computation was exercised
+    }
+  }
+  SECTION("a different root or a fresh Data computes everything")
+  {
+    Data inc(m), full(m);
+    const Eigen::VectorXd q = test::randomPosture(m, rng);
+    updateForwardKinematics(m, inc, q, Root{});
+    const Root foot = fixSegment(inc, m.segmentIndex("r_foot"));
+    Root moved = foot;
+    moved.pose.translation().x() += 0.1;
+    updateForwardKinematics(m, inc, q, moved);
+    forwardKinematics(m, full, q, moved);
+    CHECK(same(inc, full));
+    CHECK((inc.pose[static_cast<size_t>(foot.segment)].translation() - moved.pose.translation())
+            .norm() < 1e-12);
+  }
+}
