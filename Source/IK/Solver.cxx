@@ -1,5 +1,6 @@
 #include "IK/Solver.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -176,16 +177,42 @@ struct LevelSolver
   Eigen::VectorXd s2, Ue, coef, tmp, Ju;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig3;
+  Eigen::LLT<Eigen::Matrix3d> llt3;
+  Eigen::Matrix3d Linv3;
+  Eigen::Vector3d y3;
+  /// The level is well conditioned: no damping applies, and the Cholesky factor G = L L^T of
+  /// a level of up to three rows stands for the eigen-decomposition (Linv3 = L^-1).
+  bool wellConditioned = false;
 
-  /// Eigen-decomposition Jh Jh^T = U diag(s2) U^T. Levels of up to three rows (a position, a
-  /// gaze, the CoM) use the fixed-size solver, with the Gram matrix padded by zeros: the
-  /// padding only adds zero eigenvalues, which the rank test leaves out.
-  void decompose()
+  /// Decomposition of the Gram matrix G = Jh Jh^T. When every singular value of Jh certainly
+  /// lies above the damping threshold, the damped and the plain pseudo-inverse agree and a
+  /// Cholesky factor does (levels of up to three rows, the position, gaze and CoM tasks of a
+  /// reach): the smallest eigenvalue of G is at least 1 / trace(G^-1) = 1 / |L^-1|_F^2, the
+  /// increment is Jh^T L^-T L^-1 e, and the rows of L^-1 Jh are an orthonormal basis of the
+  /// level's row space for the projector. Otherwise, the eigen-decomposition
+  /// G = U diag(s2) U^T; levels of up to three rows use the fixed-size solver, with G padded
+  /// by zeros: the padding only adds zero eigenvalues, which the rank test leaves out.
+  void decompose(const SolverOptions& o)
   {
     const Eigen::Index m = Jh.rows();
+    decomposed = true;
+    wellConditioned = false;
     if (m <= 3) {
-      Eigen::Matrix3d G3 = Eigen::Matrix3d::Zero();
+      // Padded by the identity: L = diag(L_m, I), L^-1 = diag(L_m^-1, I), exactly.
+      Eigen::Matrix3d G3 = Eigen::Matrix3d::Identity();
       G3.topLeftCorner(m, m).noalias() = Jh.lazyProduct(Jh.transpose());
+      llt3.compute(G3);
+      if (llt3.info() == Eigen::Success) {
+        Linv3.setIdentity();
+        llt3.matrixL().solveInPlace(Linv3);
+        const double traceInv = Linv3.topLeftCorner(m, m).squaredNorm();
+        const double eps = o.dampingThreshold;
+        if (std::isfinite(traceInv) && traceInv * eps * eps * (1.0 + 1e-9) < 1.0) {
+          wellConditioned = true;
+          return;
+        }
+      }
+      G3.bottomRightCorner(3 - m, 3 - m).setZero(); // the padding, by zeros now
       eig3.compute(G3);
       s2 = eig3.eigenvalues();
       U = eig3.eigenvectors().topRows(m);
@@ -195,7 +222,6 @@ struct LevelSolver
       s2 = eig.eigenvalues();
       U = eig.eigenvectors();
     }
-    decomposed = true;
   }
   enum
   {
@@ -274,7 +300,15 @@ struct LevelSolver
       return;
     }
     if (!decomposed)
-      decompose();
+      decompose(o);
+    if (wellConditioned) {
+      const Eigen::Index m = Jh.rows();
+      y3.setZero();
+      y3.head(m) = Linv3.topLeftCorner(m, m) * e;
+      tmp.noalias() = Linv3.topLeftCorner(m, m).transpose() * y3.head(m);
+      delta.noalias() = Jh.transpose() * tmp;
+      return;
+    }
     Ue.noalias() = U.transpose() * e;
     coef.setZero(s2.size());
     // The damping fades with the level's own error (as in Levenberg-Marquardt with
@@ -307,6 +341,14 @@ struct LevelSolver
     }
     if (kind != General || !decomposed)
       return;
+    if (wellConditioned) {
+      const Eigen::Index m = Jh.rows();
+      for (Eigen::Index k = 0; k < m; ++k) {
+        tmp.noalias() = Jh.transpose() * Linv3.row(k).head(m).transpose();
+        P.take(tmp);
+      }
+      return;
+    }
     for (Eigen::Index k = 0; k < s2.size(); ++k)
       if (std::sqrt(std::max(0.0, s2[k])) >= o.rankTolerance) {
         tmp.noalias() = Jh.transpose() * (U.col(k) / std::sqrt(s2[k]));
@@ -322,8 +364,19 @@ struct IKSolver::Workspace
 {
   NullSpace P;
   LevelSolver level;
-  Eigen::VectorXd dq, delta, candidate, restore, savedDq, e;
+  Eigen::VectorXd dq, delta, candidate, restore, savedDq, e, res, rest, cp, dxt;
   Eigen::VectorXd q0, move; ///< the last step's start and its scaled task part
+  Eigen::VectorXd before;   ///< solve(): the posture before the last step
+  Eigen::MatrixXd Jt;
+  std::vector<std::pair<int, int>> order; ///< (level, task index), sorted
+  // Per level, highest priority first (only the first `levels` entries are in use):
+  std::vector<Eigen::MatrixXd> J;
+  std::vector<Eigen::VectorXd> dx;
+  std::vector<char> identity;   ///< the level is one posture task on every active DOF, in order
+  std::vector<double> goalNorm; ///< |dx| of the level before solve()'s scalings
+  std::vector<Row> rows;        ///< the hard constraints, linearized
+  std::vector<char> inSet;      ///< rows in the working set
+  std::vector<int> enteredAt;   ///< level at which a row joined it (-1: before the tasks)
 };
 
 IKSolver::IKSolver(const Model& model, SolverOptions options)
@@ -339,10 +392,13 @@ namespace {
 /// recursion: dq moves onto it within the null space P of everything above, and P loses its
 /// direction. Returns false when P leaves the row no freedom (it is then left out).
 template<typename RowT>
-bool insertRow(const RowT& row, NullSpace& P, Eigen::VectorXd& dq, double tolerance)
+bool insertRow(const RowT& row,
+               NullSpace& P,
+               Eigen::VectorXd& dq,
+               double tolerance,
+               Eigen::VectorXd& cp)
 {
   // P c (P is symmetric); for a joint limit, c = sign e_j and P c = sign (e_j - W W_j^T).
-  Eigen::VectorXd cp;
   if (row.bound < 0) {
     cp = P.apply(row.c.transpose());
   } else if (P.allTaken) {
@@ -377,45 +433,53 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   if (na == 0)
     return rep;
 
-  auto gather = [&](const Eigen::MatrixXd& Jfull, Eigen::Ref<Eigen::MatrixXd> out) {
-    for (Eigen::Index j = 0; j < na; ++j)
-      out.col(j) = Jfull.col(act[static_cast<size_t>(j)]);
-  };
-
-  // Task levels, highest priority first.
-  std::map<int, std::vector<const Task*>> byLevel;
-  for (const Task& t : pb.tasks)
-    byLevel[t.level].push_back(&t);
-  std::vector<Eigen::MatrixXd> J;
-  std::vector<Eigen::VectorXd> dx;
-  std::vector<char> identity;   ///< the level is one posture task on every active DOF, in order
-  std::vector<double> goalNorm; ///< |dx| of the level before solve()'s scalings
-  Eigen::MatrixXd Jt;
-  Eigen::VectorXd dxt;
-  for (const auto& [level, tasks] : byLevel) {
+  // Task levels, highest priority first; within a level the tasks in their order. The
+  // working memory is the solver's, kept between steps.
+  Workspace& ws = *ws_;
+  std::vector<std::pair<int, int>>& order = ws.order;
+  order.clear();
+  for (size_t i = 0; i < pb.tasks.size(); ++i)
+    order.emplace_back(pb.tasks[i].level, static_cast<int>(i));
+  std::sort(order.begin(), order.end());
+  std::vector<Eigen::MatrixXd>& J = ws.J;
+  std::vector<Eigen::VectorXd>& dx = ws.dx;
+  std::vector<char>& identity = ws.identity;
+  std::vector<double>& goalNorm = ws.goalNorm;
+  size_t levels = 0;
+  for (size_t first = 0, last; first < order.size(); first = last) {
     int rows = 0;
-    for (const Task* t : tasks)
-      rows += t->rows();
-    Eigen::MatrixXd Jl(rows, na);
-    Eigen::VectorXd dl(rows);
+    for (last = first; last < order.size() && order[last].first == order[first].first; ++last)
+      rows += pb.tasks[static_cast<size_t>(order[last].second)].rows();
+    if (J.size() <= levels) {
+      J.emplace_back();
+      dx.emplace_back();
+      identity.push_back(0);
+      goalNorm.push_back(0.0);
+    }
+    Eigen::MatrixXd& Jl = J[levels];
+    Eigen::VectorXd& dl = dx[levels];
+    Jl.resize(rows, na);
+    dl.resize(rows);
     int r = 0;
     double goal2 = 0.0;
-    for (const Task* t : tasks) {
-      t->evaluate(model_, data_, Jt, dxt);
-      goal2 += dxt.squaredNorm();
-      gather(Jt, Jl.middleRows(r, t->rows()));
-      dl.segment(r, t->rows()) = taskScale_ * (t->optional ? optionalScale_ : 1.0) * dxt;
-      r += t->rows();
+    for (size_t i = first; i < last; ++i) {
+      const Task& t = pb.tasks[static_cast<size_t>(order[i].second)];
+      t.evaluate(model_, data_, act, ws.Jt, ws.dxt); // the active DOFs' columns
+      goal2 += ws.dxt.squaredNorm();
+      Jl.middleRows(r, t.rows()) = ws.Jt;
+      dl.segment(r, t.rows()) = taskScale_ * (t.optional ? optionalScale_ : 1.0) * ws.dxt;
+      r += t.rows();
     }
-    J.push_back(std::move(Jl));
-    dx.push_back(std::move(dl));
-    goalNorm.push_back(std::sqrt(goal2));
-    identity.push_back(tasks.size() == 1 && tasks[0]->type == TaskType::Posture &&
-                       tasks[0]->weight == 1.0 && tasks[0]->dofs == act);
+    const Task& only = pb.tasks[static_cast<size_t>(order[first].second)];
+    goalNorm[levels] = std::sqrt(goal2);
+    identity[levels] =
+      last - first == 1 && only.type == TaskType::Posture && only.weight == 1.0 && only.dofs == act;
+    ++levels;
   }
 
   // Hard constraints, linearized at q: c dq (=|<=) r.
-  std::vector<Row> rows;
+  std::vector<Row>& rows = ws.rows;
+  rows.clear();
   for (const LinearConstraint& lc : pb.constraints) {
     Row row{ Eigen::RowVectorXd(na),
              lc.b - lc.c.dot(q),
@@ -441,15 +505,15 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
   }
   if (!pb.supports.empty()) {
-    Eigen::MatrixXd Jp, Jw, Ja(3, na);
+    Eigen::MatrixXd Jp, Jw;
     for (const auto& [seg, pose] : pb.supports) {
       const Eigen::Isometry3d& T = data_.pose[static_cast<size_t>(seg)];
-      pointJacobian(model_, data_, seg, T.translation(), Jp);
-      angularJacobian(model_, data_, seg, Jw);
+      pointJacobian(model_, data_, seg, T.translation(), act, Jp);
+      angularJacobian(model_, data_, seg, act, Jw);
       const Eigen::Vector3d dp = pose.translation() - T.translation();
       const Eigen::Vector3d dr = rotationError(pose.linear() * T.linear().transpose());
       for (int part = 0; part < 2; ++part) {
-        gather(part == 0 ? Jp : Jw, Ja);
+        const Eigen::MatrixXd& Ja = part == 0 ? Jp : Jw;
         for (int a = 0; a < 3; ++a) {
           if (Ja.row(a).squaredNorm() < 1e-20)
             continue; // the chain does not move this support: nothing to hold
@@ -462,9 +526,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     std::vector<Eigen::Vector2d> normals;
     std::vector<double> offsets;
     hullEdges(convexHull(pb.supportPolygon), normals, offsets);
-    Eigen::MatrixXd Jc, Jca(3, na);
-    comJacobian(model_, data_, Jc);
-    gather(Jc, Jca);
+    Eigen::MatrixXd Jca;
+    comJacobian(model_, data_, act, Jca);
     const Eigen::Vector2d p(data_.com.x(), data_.com.z());
     for (size_t i = 0; i < normals.size(); ++i) {
       const Eigen::Vector2d& nrm = normals[i];
@@ -482,7 +545,6 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       row.norm = row.c.norm();
 
   // Initialization with the equalities (seed §5.2.2): dq0 = C+ (b - C q), P = I - C+ C.
-  Workspace& ws = *ws_;
   Eigen::VectorXd& dq = ws.dq;
   Eigen::VectorXd& delta = ws.delta;
   Eigen::VectorXd& candidate = ws.candidate;
@@ -494,7 +556,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   NullSpace& P = ws.P;
   P.reset(na);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
-  std::vector<char> inSet(rows.size(), 0);
+  std::vector<char>& inSet = ws.inSet;
+  inSet.assign(rows.size(), 0);
   {
     std::vector<size_t> eq;
     for (size_t i = 0; i < rows.size(); ++i)
@@ -555,7 +618,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     // A user constraint or a joint limit that the equalities (and the rows taken before it)
     // leave no freedom for, and that they violate by more than a linearization error, cannot
     // hold together with them: the hard constraints contradict each other.
-    if (!insertRow(rows[w], P, dq, options_.rankTolerance) &&
+    if (!insertRow(rows[w], P, dq, options_.rankTolerance, ws.cp) &&
         (rows[w].kind == Row::User || rows[w].bound >= 0) &&
         (rows[w].dot(dq) - rows[w].r) / std::max(rows[w].norm, 1e-300) > 1e-6 && rep.feasible) {
       rep.feasible = false;
@@ -571,8 +634,9 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   // level back to the plain active-set loop.
   const bool warm = inSolve_ && options_.warmStartLimits && pb.jointLimits;
   const size_t firstBound = pb.constraints.size(); // rows: user, then 2 per active DOF
-  std::vector<int> enteredAt(rows.size(), -1);
-  for (size_t l = 0; l < J.size(); ++l) {
+  std::vector<int>& enteredAt = ws.enteredAt;
+  enteredAt.assign(rows.size(), -1);
+  for (size_t l = 0; l < levels; ++l) {
     bool fresh = false; // delta is the increment for the current P and dq
     if (warm) {
       std::vector<std::pair<size_t, Eigen::Index>> spec; // row, its column of W (-1: none)
@@ -588,16 +652,18 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
         inSet[i] = 1;
         enteredAt[i] = static_cast<int>(l);
         const Eigen::Index before = P.k;
-        insertRow(rows[i], P, dq, options_.rankTolerance);
+        insertRow(rows[i], P, dq, options_.rankTolerance, ws.cp);
         spec.emplace_back(i, P.k > before ? P.k - 1 : -1);
       }
       if (!spec.empty()) {
         level.start(J[l], identity[l], P);
-        level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
-        const Eigen::VectorXd res = dx[l] - J[l] * (dq + delta);
+        ws.e.noalias() = dx[l] - J[l] * dq;
+        level.increment(ws.e, P, options_, errorScale, goalNorm[l], delta);
+        ws.candidate = dq + delta;
+        ws.res.noalias() = dx[l] - J[l] * ws.candidate;
         bool release = false;
         for (const auto& [i, col] : spec)
-          if (col >= 0 && res.dot(J[l] * P.W.col(col)) < -1e-12)
+          if (col >= 0 && ws.res.dot(J[l] * P.W.col(col)) < -1e-12)
             release = true;
         if (release) {
           P.k = savedK;
@@ -614,8 +680,10 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     if (!fresh)
       level.start(J[l], identity[l], P);
     for (;;) {
-      if (!fresh)
-        level.increment(dx[l] - J[l] * dq, P, options_, errorScale, goalNorm[l], delta);
+      if (!fresh) {
+        ws.e.noalias() = dx[l] - J[l] * dq;
+        level.increment(ws.e, P, options_, errorScale, goalNorm[l], delta);
+      }
       fresh = false;
       candidate = dq + delta;
       const size_t w = mostViolated(candidate);
@@ -627,7 +695,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       // When the levels above leave this row no freedom it cannot be inserted; it is marked
       // all the same and the next violated row is tried.
       const Eigen::Index before = P.k;
-      insertRow(rows[w], P, dq, options_.rankTolerance);
+      insertRow(rows[w], P, dq, options_.rankTolerance, ws.cp);
       if (P.k > before)
         level.taken(P);
     }
@@ -659,7 +727,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   // boundary (c dq = r < 0) is then only partly restored this step, and is re-linearized at the
   // next one. That is what the simulation wants of the fatigue constraint: a small increment
   // compatible with the time step (seed §5.3.2), the tasks keeping up with it.
-  const Eigen::VectorXd rest = dq - restore;
+  Eigen::VectorXd& rest = ws.rest;
+  rest = dq - restore;
   double scale = 1.0;
   auto limitScale = [&](double limit, bool revoluteOnly) {
     for (Eigen::Index j = 0; j < na; ++j) {
@@ -689,7 +758,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
   }
   rep.stepNorm = dq.norm();
-  forwardKinematics(model_, data_, q, pb.root);
+  updateForwardKinematics(model_, data_, q, pb.root);
   q = data_.q;
   return rep;
 }
@@ -707,7 +776,7 @@ void IKSolver::shorten(const IKProblem& pb, Eigen::VectorXd& q, double alpha)
       q[k] = std::min(std::max(q[k], dof.lower), dof.upper);
     }
   }
-  forwardKinematics(model_, data_, q, pb.root);
+  updateForwardKinematics(model_, data_, q, pb.root);
   q = data_.q;
 }
 
@@ -730,23 +799,31 @@ std::string IKSolver::constraintName(const IKProblem& pb, int kind, int index) c
 
 void IKSolver::kinematics(const IKProblem& pb, const Eigen::VectorXd& q)
 {
-  // The last FK is reused when it was for this very posture and root.
-  const bool same = data_.q.size() == q.size() && data_.root.segment == pb.root.segment &&
-                    (pb.root.floating() || data_.root.pose.isApprox(pb.root.pose, 0.0)) &&
-                    (pb.root.floating() ? data_.q == q
-                                        : data_.q.tail(q.size() - Model::kBaseDofs) ==
-                                            q.tail(q.size() - Model::kBaseDofs));
-  if (!same)
-    forwardKinematics(model_, data_, q, pb.root);
+  // Only what changed since the last FK is recomputed (the same result as a full one).
+  updateForwardKinematics(model_, data_, q, pb.root);
 }
 
 SolveReport IKSolver::evaluate(const IKProblem& pb, const Eigen::VectorXd& q)
 {
   SolveReport rep;
+  evaluate(pb, q, rep);
+  return rep;
+}
+
+void IKSolver::evaluate(const IKProblem& pb, const Eigen::VectorXd& q, SolveReport& rep)
+{
+  // Fills rep in place: solve() evaluates every iteration, and reuses the task reports' memory.
   kinematics(pb, q);
-  for (const Task& t : pb.tasks) {
+  rep.tasks.resize(pb.tasks.size());
+  for (size_t i = 0; i < pb.tasks.size(); ++i) {
+    const Task& t = pb.tasks[i];
     const double res = t.residual(model_, data_);
-    rep.tasks.push_back(TaskReport{ t.name, t.type, t.level, res, res <= t.tolerance });
+    TaskReport& tr = rep.tasks[i];
+    tr.name = t.name;
+    tr.type = t.type;
+    tr.level = t.level;
+    tr.residual = res;
+    tr.met = res <= t.tolerance;
   }
   double viol = 0.0;
   for (const LinearConstraint& lc : pb.constraints) {
@@ -759,15 +836,16 @@ SolveReport IKSolver::evaluate(const IKProblem& pb, const Eigen::VectorXd& q)
       viol = std::max({ viol, data_.q[k] - dof.upper, dof.lower - data_.q[k] });
     }
   rep.maxConstraintViolation = viol;
+  rep.supportDrift = 0.0;
   for (const auto& [seg, pose] : pb.supports)
     rep.supportDrift =
       std::max(rep.supportDrift,
                (data_.pose[static_cast<size_t>(seg)].translation() - pose.translation()).norm());
+  rep.comInSupport = true;
   if (pb.supportPolygon.size() >= 3)
     rep.comInSupport =
       insideConvexPolygon(pb.supportPolygon, Eigen::Vector2d(data_.com.x(), data_.com.z()));
   rep.time = time_;
-  return rep;
 }
 
 namespace {
@@ -789,8 +867,9 @@ double merit(const IKProblem& pb, const SolveReport& r)
 
 SolveReport IKSolver::solve(const IKProblem& pb, Eigen::VectorXd& q)
 {
-  // A solve depends only on its inputs, never on what this solver did before.
-  data_.q.resize(0);
+  // A solve depends only on its inputs, never on what this solver did before: the forward
+  // kinematics left from the last solve is only updated, and updateForwardKinematics() gives
+  // the bits a full computation would (Testing/Unit/TestKinematics.cxx checks it).
   const Eigen::VectorXd start = q;
   SolveReport best = solveOnce(pb, q);
   // Restart only when the highest required level is missed (a stall below it is the answer).
@@ -900,7 +979,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   optionalScale_ = 1.0;
   inSolve_ = true;
   warmLimits_.clear();
-  rep = evaluate(pb, q);
+  evaluate(pb, q, rep);
   double current = merit(pb, rep);
   int it = 0;
   for (; it < options_.maxIterations; ++it) {
@@ -908,17 +987,18 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
       reason = StopReason::Converged;
       break;
     }
-    const Eigen::VectorXd before = q;
+    Eigen::VectorXd& before = ws_->before;
+    before = q;
     const double topBefore = topResidual(rep), promised = topPromise(rep);
     last = step(pb, q, options_.dt);
     lastIds = activeIds_;
     if (!last.feasible) {
       reason = StopReason::Infeasible;
       ++it;
-      rep = evaluate(pb, q);
+      evaluate(pb, q, rep);
       break;
     }
-    rep = evaluate(pb, q);
+    evaluate(pb, q, rep);
     const double next = merit(pb, rep);
     double next2 = next, promise = promised;
     if (next > current && taskScale_ > options_.minTaskScale) {
@@ -927,7 +1007,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
       bool shorter = false;
       for (double alpha = 0.5; options_.backtrack && alpha >= 0.25 && !shorter; alpha *= 0.5) {
         shorten(pb, q, alpha);
-        rep = evaluate(pb, q);
+        evaluate(pb, q, rep);
         next2 = merit(pb, rep);
         if (next2 <= current) {
           shorter = true;
@@ -939,7 +1019,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
         q = before; // take the step back and ask the tasks for less
         taskScale_ *= 0.5;
         optionalScale_ *= 0.5;
-        rep = evaluate(pb, q);
+        evaluate(pb, q, rep);
         continue;
       }
     }
@@ -994,7 +1074,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
                        (rep.supportDrift > 1e-9 || rep.maxConstraintViolation > 1e-9);
        ++polish) {
     step(pb, q, 0.0);
-    rep = evaluate(pb, q);
+    evaluate(pb, q, rep);
   }
   taskScale_ = 1.0;
   optionalScale_ = 1.0;

@@ -192,6 +192,8 @@ private:
   struct Row;
   struct Workspace;
   SolveReport solveOnce(const IKProblem& problem, Eigen::VectorXd& q);
+  /// evaluate() into rep (its residuals, violation, drift and balance; the rest untouched).
+  void evaluate(const IKProblem& problem, const Eigen::VectorXd& q, SolveReport& rep);
   void kinematics(const IKProblem& problem, const Eigen::VectorXd& q);
   const Model& model_;
   SolverOptions options_;

@@ -2,6 +2,7 @@
 
 #include "Common/Error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fik {
@@ -95,41 +96,71 @@ double Task::evaluate(const Model& model,
                       Eigen::MatrixXd& J,
                       Eigen::VectorXd& dx) const
 {
-  return compute(model, data, &J, dx);
+  return compute(model, data, nullptr, &J, dx);
+}
+
+double Task::evaluate(const Model& model,
+                      const Data& data,
+                      const std::vector<int>& columns,
+                      Eigen::MatrixXd& J,
+                      Eigen::VectorXd& dx) const
+{
+  return compute(model, data, &columns, &J, dx);
 }
 
 double Task::compute(const Model& model,
                      const Data& data,
+                     const std::vector<int>* cols,
                      Eigen::MatrixXd* Jout,
                      Eigen::VectorXd& dx) const
 {
-  const int n = model.numDofs();
+  const int n = cols ? static_cast<int>(cols->size()) : model.numDofs();
   const int m = rows();
   const bool wantJ = Jout != nullptr;
   Eigen::MatrixXd scratch;
   Eigen::MatrixXd& J = wantJ ? *Jout : scratch;
-  J.setZero(wantJ ? m : 0, wantJ ? n : 0);
+  if (wantJ)
+    J.resize(m, n);
   dx.setZero(m);
+  // The Jacobians of the kinematics, over every DOF or the given columns.
+  auto pointJ = [&](const Eigen::Vector3d& x, Eigen::MatrixXd& out) {
+    if (cols)
+      pointJacobian(model, data, segment, x, *cols, out);
+    else
+      pointJacobian(model, data, segment, x, out);
+  };
+  auto angularJ = [&](Eigen::MatrixXd& out) {
+    if (cols)
+      angularJacobian(model, data, segment, *cols, out);
+    else
+      angularJacobian(model, data, segment, out);
+  };
   Eigen::MatrixXd Jp, Jw;
   double res = 0.0;
   switch (type) {
     case TaskType::Position:
     case TaskType::CenterOfMass: {
       Eigen::Vector3d x;
+      const bool all = axes[0] && axes[1] && axes[2];
+      Eigen::MatrixXd& Jx = all ? J : Jp; // all three axes: straight into J
       if (type == TaskType::Position) {
         x = worldPoint(data, segment, point);
         if (wantJ)
-          pointJacobian(model, data, segment, x, Jp);
+          pointJ(x, Jx);
       } else {
         x = data.com;
-        if (wantJ)
-          comJacobian(model, data, Jp);
+        if (wantJ) {
+          if (cols)
+            comJacobian(model, data, *cols, Jx);
+          else
+            comJacobian(model, data, Jx);
+        }
       }
       int r = 0;
       for (int a = 0; a < 3; ++a) {
         if (!axes[a])
           continue;
-        if (wantJ)
+        if (wantJ && !all)
           J.row(r) = Jp.row(a);
         dx[r] = target[a] - x[a];
         ++r;
@@ -138,14 +169,14 @@ double Task::compute(const Model& model,
       break;
     }
     case TaskType::Orientation: {
-      if (wantJ)
-        angularJacobian(model, data, segment, Jw);
       const Eigen::Matrix3d R = data.pose[static_cast<size_t>(segment)].linear();
       if (axisOnly) {
+        if (wantJ)
+          angularJ(Jw);
         res = directionRows(R * axis, target.normalized(), wantJ ? &Jw : nullptr, J, dx);
       } else {
         if (wantJ)
-          J = Jw;
+          angularJ(J);
         dx = rotationError(targetRotation * R.transpose());
         res = dx.norm();
       }
@@ -153,20 +184,32 @@ double Task::compute(const Model& model,
     }
     case TaskType::LookAt: {
       if (wantJ)
-        angularJacobian(model, data, segment, Jw);
+        angularJ(Jw);
       const Eigen::Isometry3d& T = data.pose[static_cast<size_t>(segment)];
       const Eigen::Vector3d eye = T * point;
       const Eigen::Vector3d to = target - eye;
-      if (to.norm() < 1e-9)
-        return 0.0; // target at the eye: any gaze will do
+      if (to.norm() < 1e-9) {
+        if (wantJ)
+          J.setZero(); // target at the eye: any gaze will do
+        return 0.0;
+      }
       res = directionRows(
         T.linear() * axis.normalized(), to.normalized(), wantJ ? &Jw : nullptr, J, dx);
       break;
     }
     case TaskType::Posture: {
+      if (wantJ)
+        J.setZero();
       for (int r = 0; r < m; ++r) {
-        if (wantJ)
-          J(r, dofs[static_cast<size_t>(r)]) = 1.0;
+        const int k = dofs[static_cast<size_t>(r)];
+        if (wantJ) {
+          if (!cols)
+            J(r, k) = 1.0;
+          else
+            for (int j = 0; j < n; ++j)
+              if ((*cols)[static_cast<size_t>(j)] == k)
+                J(r, j) = 1.0;
+        }
         dx[r] = reference[static_cast<size_t>(r)] - data.q[dofs[static_cast<size_t>(r)]];
       }
       res = dx.norm();
@@ -175,8 +218,8 @@ double Task::compute(const Model& model,
     case TaskType::FixedPose: {
       const Eigen::Isometry3d& T = data.pose[static_cast<size_t>(segment)];
       if (wantJ) {
-        pointJacobian(model, data, segment, T.translation(), Jp);
-        angularJacobian(model, data, segment, Jw);
+        pointJ(T.translation(), Jp);
+        angularJ(Jw);
         J.topRows(3) = Jp;
         J.bottomRows(3) = Jw;
       }
@@ -186,12 +229,12 @@ double Task::compute(const Model& model,
       break;
     }
   }
-  if (wantJ && !onlyDofs.empty()) {
-    Eigen::MatrixXd masked = Eigen::MatrixXd::Zero(J.rows(), J.cols());
-    for (int k : onlyDofs)
-      masked.col(k) = J.col(k);
-    J.swap(masked);
-  }
+  if (wantJ && !onlyDofs.empty())
+    for (int j = 0; j < n; ++j) {
+      const int k = cols ? (*cols)[static_cast<size_t>(j)] : j;
+      if (std::find(onlyDofs.begin(), onlyDofs.end(), k) == onlyDofs.end())
+        J.col(j).setZero();
+    }
   dx *= gain;
   clampNorm(dx, maxStep);
   if (weight != 1.0) {
@@ -205,7 +248,7 @@ double Task::compute(const Model& model,
 double Task::residual(const Model& model, const Data& data) const
 {
   Eigen::VectorXd dx;
-  return compute(model, data, nullptr, dx);
+  return compute(model, data, nullptr, nullptr, dx);
 }
 
 Task positionTask(const Model& m, const std::string& site, const Eigen::Vector3d& target, int level)

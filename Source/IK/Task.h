@@ -67,12 +67,20 @@ struct Task
                   const Data& data,
                   Eigen::MatrixXd& J,
                   Eigen::VectorXd& dx) const;
+  /// The same with J restricted to some DOFs: rows x columns.size(), column j for DOF
+  /// columns[j] (an IK chain's active DOFs), as the full J's columns would be.
+  double evaluate(const Model& model,
+                  const Data& data,
+                  const std::vector<int>& columns,
+                  Eigen::MatrixXd& J,
+                  Eigen::VectorXd& dx) const;
   /// Only the residual (no Jacobian is computed).
   double residual(const Model& model, const Data& data) const;
 
 private:
   double compute(const Model& model,
                  const Data& data,
+                 const std::vector<int>* columns,
                  Eigen::MatrixXd* J,
                  Eigen::VectorXd& dx) const;
 

@@ -235,6 +235,56 @@ TEST_CASE("a user equality holds exactly and a user inequality holds", "[ik][con
         r.activeConstraints.end());
 }
 
+TEST_CASE("one step is the filtered damped least-squares step of the SVD", "[ik][singular]")
+{
+  // dq = sum_k sigma_k / (sigma_k^2 + lambda_k^2) v_k u_k^T dx, with lambda_k^2 =
+  // maxDamping^2 (1 - (sigma_k / dampingThreshold)^2) below the threshold and 0 above (step()
+  // keeps the damping constant): the plain pseudo-inverse step for a well-conditioned arm (the
+  // solver takes a Cholesky factor then), a damped one near the stretched arm's singularity.
+  const Model& m = human();
+  const std::vector<int> dofs = arm7(m);
+  IKProblem p = fixedPelvisProblem(m, dofs);
+  p.jointLimits = false;
+  for (const double elbow : { 1.2, 0.02 }) {
+    DYNAMIC_SECTION("elbow flexion " << elbow << " rad")
+    {
+      Eigen::VectorXd q = m.zeroPosture();
+      q[m.dofIndex("r_elbow_flexion")] = elbow;
+      q[m.dofIndex("r_shoulder_flexion")] = 0.4;
+      Data d(m);
+      forwardKinematics(m, d, q, p.root);
+      const Eigen::Vector3d grip = sitePosition(m, d, m.siteIndex("r_grip"));
+      Eigen::MatrixXd Jfull;
+      pointJacobian(
+        m, d, m.sites()[static_cast<size_t>(m.siteIndex("r_grip"))].segment, grip, Jfull);
+      const Eigen::MatrixXd J = activeColumns(Jfull, dofs);
+      const Eigen::Vector3d dx(0.004, -0.003, 0.002);
+      p.tasks = { positionTask(m, "r_grip", grip + dx, 1) };
+      IKSolver solver(m);
+      const SolverOptions& o = solver.options();
+      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      Eigen::VectorXd expected = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs.size()));
+      for (Eigen::Index k = 0; k < svd.singularValues().size(); ++k) {
+        const double sigma = svd.singularValues()[k];
+        const double r = sigma / o.dampingThreshold;
+        const double lambda2 =
+          sigma < o.dampingThreshold ? o.maxDamping * o.maxDamping * (1 - r * r) : 0.0;
+        expected +=
+          svd.matrixV().col(k) * (sigma / (sigma * sigma + lambda2) * svd.matrixU().col(k).dot(dx));
+      }
+      const double smallest = svd.singularValues().minCoeff();
+      CHECK((elbow > 1 ? smallest > o.dampingThreshold : smallest < o.dampingThreshold));
+      const Eigen::VectorXd before = q;
+      solver.step(p, q, 0.01);
+      Eigen::VectorXd step(static_cast<Eigen::Index>(dofs.size()));
+      for (size_t j = 0; j < dofs.size(); ++j)
+        step[static_cast<Eigen::Index>(j)] = q[dofs[j]] - before[dofs[j]];
+      REQUIRE(expected.cwiseAbs().maxCoeff() < o.maxJointStep); // no clamp involved
+      CHECK((step - expected).norm() <= 1e-12 * std::max(1.0, expected.norm()));
+    }
+  }
+}
+
 TEST_CASE("a fully stretched arm gives bounded steps and no NaN", "[ik][singular]")
 {
   const Model& m = human();
