@@ -14,8 +14,12 @@
 // Seeds: "cold" = the rest / start posture; "warm" = the target's own random configuration
 // perturbed by a small random offset (a neighbouring solution). All random numbers come from
 // fixed-seed std::mt19937 generators, so runs are repeatable on one platform.
+// Rounds: every row's queries run `rounds` times, the rows taking turns (ours, then KDL's,
+// then ours again...), and the times of all rounds make the row's statistics, so that a slow
+// spell of the machine falls on every solver alike; each round must give the same answers.
 //
-// Usage: fatigueik_bench_ik [samples]   (default 1000; e.g. 50 for a quick run)
+// Usage: fatigueik_bench_ik [samples [rounds]]   (default 1000 and 3; e.g. 50 1 for a quick
+// run)
 // This is a benchmark that prints a table, not a test; ctest does not run it.
 #include "Body/DefaultHuman.h"
 #include "IK/Solver.h"
@@ -42,6 +46,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,12 +82,46 @@ struct Query
   std::string reason; // the solver's stop reason / status
 };
 
-/// A row of the table.
+/// A row of the table: the queries of the first round, the times of all rounds.
 struct Row
 {
   std::string chain, solver, seed;
   std::vector<Query> queries;
+  std::vector<double> times;
 };
+
+/// Solves query i of a row.
+using Runner = std::function<Query(int)>;
+
+/// Runs the rows' queries `rounds` times, the rows taking turns. Returns false when a round
+/// answered a query differently from the first (the solvers are deterministic).
+bool runRounds(std::vector<Row>& rows, const std::vector<Runner>& runners, int samples, int rounds)
+{
+  bool same = true;
+  for (int r = 0; r < rounds; ++r)
+    for (size_t k = 0; k < rows.size(); ++k)
+      for (int i = 0; i < samples; ++i) {
+        const Query q = runners[k](i);
+        rows[k].times.push_back(q.us);
+        if (r == 0) {
+          rows[k].queries.push_back(q);
+        } else {
+          const Query& q0 = rows[k].queries[static_cast<size_t>(i)];
+          if (q.success != q0.success || q.iterations != q0.iterations || q.error != q0.error) {
+            if (same)
+              std::fprintf(stderr,
+                           "warning: %s / %s / %s query %d answered differently in round %d\n",
+                           rows[k].chain.c_str(),
+                           rows[k].solver.c_str(),
+                           rows[k].seed.c_str(),
+                           i,
+                           r + 1);
+            same = false;
+          }
+        }
+      }
+  return same;
+}
 
 double percentile(std::vector<double> v, double p)
 {
@@ -111,11 +150,10 @@ void printHeader()
 
 void printRow(const Row& r)
 {
-  std::vector<double> t;
+  const std::vector<double>& t = r.times;
   int ok = 0, okLim = 0;
   double iter = 0.0;
   for (const Query& q : r.queries) {
-    t.push_back(q.us);
     ok += q.success ? 1 : 0;
     okLim += q.success && q.inLimits ? 1 : 0;
     iter += q.iterations;
@@ -257,14 +295,17 @@ public:
 };
 #endif
 
-int run(int samples)
+int run(int samples, int rounds)
 {
   const fik::Model model = fik::buildDefaultHuman();
   std::printf("FatigueIK inverse-kinematics benchmark (TRAC-IK protocol, Beeson & Ames 2015)\n");
-  std::printf("model: default human (%d DOFs), %d random samples per row, per-query wall time "
-              "(steady_clock), median/p95/max over all queries (nearest rank)\n\n",
+  std::printf("model: default human (%d DOFs), %d random samples per row, %d round%s (the rows "
+              "take turns), per-query wall time (steady_clock), median/p95/max over the queries "
+              "of all rounds (nearest rank)\n\n",
               model.numDofs(),
-              samples);
+              samples,
+              rounds,
+              rounds == 1 ? "" : "s");
 #ifndef FATIGUEIK_BENCH_HAVE_KDL
   std::printf("KDL comparison rows: not built (Orocos KDL was not found at configure time)\n\n");
 #endif
@@ -326,11 +367,12 @@ int run(int samples)
   };
 
   std::vector<Row> rows;
+  std::vector<Runner> runners;
   fik::SolverOptions armOptions; // the defaults suffice (see the printout)
   fik::IKSolver armSolver(model, armOptions);
   for (const bool warm : { false, true }) {
-    Row row{ "arm-7dof", "fatigueik", warm ? "warm" : "cold", {} };
-    for (int i = 0; i < samples; ++i) {
+    rows.push_back(Row{ "arm-7dof", "fatigueik", warm ? "warm" : "cold", {}, {} });
+    runners.push_back([&, warm](int i) {
       Eigen::VectorXd q = warm ? armWarm[static_cast<size_t>(i)] : armRest;
       const auto t0 = std::chrono::steady_clock::now();
       fik::IKProblem problem;
@@ -349,9 +391,8 @@ int run(int samples)
       r.success = r.error <= kArmTolerance;
       r.inLimits = withinLimits(model, q, arm);
       r.reason = fik::toString(rep.reason);
-      row.queries.push_back(r);
-    }
-    rows.push_back(std::move(row));
+      return r;
+    });
   }
 
 #ifdef FATIGUEIK_BENCH_HAVE_KDL
@@ -435,11 +476,12 @@ int run(int samples)
   KDL::ChainIkSolverVel_pinv nrVel(chain);
   KDL::ChainIkSolverPos_NR_JL nrjl(chain, qMin, qMax, nrFk, nrVel, kNrJlMaxIter, nrEps);
 
+  KDL::JntArray out(nj);
   for (const bool useLma : { true, false })
     for (const bool warm : { false, true }) {
-      Row row{ "arm-7dof", useLma ? "KDL LMA" : "KDL NR_JL", warm ? "warm" : "cold", {} };
-      KDL::JntArray out(nj);
-      for (int i = 0; i < samples; ++i) {
+      rows.push_back(
+        Row{ "arm-7dof", useLma ? "KDL LMA" : "KDL NR_JL", warm ? "warm" : "cold", {}, {} });
+      runners.push_back([&, useLma, warm](int i) {
         const KDL::JntArray init = toJnt(warm ? armWarm[static_cast<size_t>(i)] : armRest);
         const KDL::Frame goal = useLma
                                   ? KDL::Frame(toKdl(armTargets[static_cast<size_t>(i)]))
@@ -459,11 +501,11 @@ int run(int samples)
         r.success = r.error <= kArmTolerance;
         r.inLimits = withinLimits(model, q, arm);
         r.reason = useLma ? lma.strError(status) : nrjl.strError(status);
-        row.queries.push_back(r);
-      }
-      rows.push_back(std::move(row));
+        return r;
+      });
     }
 #endif
+  bool deterministic = runRounds(rows, runners, samples, rounds);
   const size_t armRows = rows.size();
 
   // ---------------------------------------------------------------------------------------
@@ -515,9 +557,11 @@ int run(int samples)
 
   fik::SolverOptions bodyOptions; // the defaults
   fik::IKSolver bodySolver(model, bodyOptions);
+  std::vector<Row> bodyRows;
+  std::vector<Runner> bodyRunners;
   for (const bool warm : { false, true }) {
-    Row row{ "whole-body", "fatigueik(direct)", warm ? "warm" : "cold", {} };
-    for (int i = 0; i < samples; ++i) {
+    bodyRows.push_back(Row{ "whole-body", "fatigueik(direct)", warm ? "warm" : "cold", {}, {} });
+    bodyRunners.push_back([&, warm](int i) {
       const Eigen::VectorXd& seed = warm ? bodyWarm[static_cast<size_t>(i)] : start;
       const auto t0 = std::chrono::steady_clock::now();
       const fik::ReachResult res =
@@ -535,10 +579,12 @@ int run(int samples)
         r.reason += ", support drift " + std::to_string(res.supportDrift) + " m";
       if (res.maxConstraintViolation > 1e-9)
         r.reason += ", constraint violation " + std::to_string(res.maxConstraintViolation);
-      row.queries.push_back(r);
-    }
-    rows.push_back(std::move(row));
+      return r;
+    });
   }
+  deterministic = runRounds(bodyRows, bodyRunners, samples, rounds) && deterministic;
+  for (Row& r : bodyRows)
+    rows.push_back(std::move(r));
 
   // ---------------------------------------------------------------------------------------
   printHeader();
@@ -626,6 +672,10 @@ int run(int samples)
               bodyOptions.maxIterations,
               bodyOptions.maxJointStep);
 
+  std::printf("\nrounds: %d; every round gave the same answers as the first: %s\n",
+              rounds,
+              deterministic ? "yes" : "NO (see the warnings above)");
+
   // Failures, if any.
   bool header = false;
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -653,24 +703,31 @@ int run(int samples)
 
 int main(int argc, char** argv)
 {
-  int samples = 1000;
-  if (argc > 2 ||
-      (argc == 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help"))) {
-    std::printf("usage: %s [samples]   (random targets per row, default 1000)\n", argv[0]);
-    return argc > 2 ? 2 : 0;
+  int values[2] = { 1000, 3 }; // samples, rounds
+  if (argc > 3 ||
+      (argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help"))) {
+    std::printf("usage: %s [samples [rounds]]   (random targets per row, default 1000; rounds "
+                "of every row, default 3)\n",
+                argv[0]);
+    return argc > 3 ? 2 : 0;
   }
-  if (argc == 2) {
+  const char* what[2] = { "samples", "rounds" };
+  const long most[2] = { 1000000, 100 };
+  for (int a = 1; a < argc; ++a) {
     char* end = nullptr;
-    const long n = std::strtol(argv[1], &end, 10);
-    if (end == argv[1] || *end != '\0' || n < 1 || n > 1000000) {
-      std::fprintf(
-        stderr, "error: samples must be an integer in [1, 1000000], got '%s'\n", argv[1]);
+    const long n = std::strtol(argv[a], &end, 10);
+    if (end == argv[a] || *end != '\0' || n < 1 || n > most[a - 1]) {
+      std::fprintf(stderr,
+                   "error: %s must be an integer in [1, %ld], got '%s'\n",
+                   what[a - 1],
+                   most[a - 1],
+                   argv[a]);
       return 2;
     }
-    samples = static_cast<int>(n);
+    values[a - 1] = static_cast<int>(n);
   }
   try {
-    return run(samples);
+    return run(values[0], values[1]);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
