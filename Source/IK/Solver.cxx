@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <memory>
 #include <random>
 
@@ -367,6 +366,7 @@ struct IKSolver::Workspace
   Eigen::VectorXd dq, delta, candidate, restore, savedDq, e, res, rest, cp, dxt;
   Eigen::VectorXd q0, move; ///< the last step's start and its scaled task part
   Eigen::VectorXd before;   ///< solve(): the posture before the last step
+  Eigen::VectorXd resid;    ///< evaluate(): a task's dx
   Eigen::MatrixXd Jt;
   std::vector<std::pair<int, int>> order; ///< (level, task index), sorted
   // Per level, highest priority first (only the first `levels` entries are in use):
@@ -758,7 +758,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
   }
   rep.stepNorm = dq.norm();
-  updateForwardKinematics(model_, data_, q, pb.root);
+  updateForwardKinematics(model_, data_, q, pb.root, needsMass(pb));
   q = data_.q;
   return rep;
 }
@@ -776,7 +776,7 @@ void IKSolver::shorten(const IKProblem& pb, Eigen::VectorXd& q, double alpha)
       q[k] = std::min(std::max(q[k], dof.lower), dof.upper);
     }
   }
-  updateForwardKinematics(model_, data_, q, pb.root);
+  updateForwardKinematics(model_, data_, q, pb.root, needsMass(pb));
   q = data_.q;
 }
 
@@ -797,10 +797,22 @@ std::string IKSolver::constraintName(const IKProblem& pb, int kind, int index) c
   return "?";
 }
 
+bool IKSolver::needsMass(const IKProblem& pb) const
+{
+  // Within solve(), the mass moments are kept up only for a CoM task or the balance polygon;
+  // the posture a solve or a step returns always has them (data() describes it whole).
+  if (!inSolve_ || pb.supportPolygon.size() >= 3)
+    return true;
+  for (const Task& t : pb.tasks)
+    if (t.type == TaskType::CenterOfMass)
+      return true;
+  return false;
+}
+
 void IKSolver::kinematics(const IKProblem& pb, const Eigen::VectorXd& q)
 {
   // Only what changed since the last FK is recomputed (the same result as a full one).
-  updateForwardKinematics(model_, data_, q, pb.root);
+  updateForwardKinematics(model_, data_, q, pb.root, needsMass(pb));
 }
 
 SolveReport IKSolver::evaluate(const IKProblem& pb, const Eigen::VectorXd& q)
@@ -817,7 +829,7 @@ void IKSolver::evaluate(const IKProblem& pb, const Eigen::VectorXd& q, SolveRepo
   rep.tasks.resize(pb.tasks.size());
   for (size_t i = 0; i < pb.tasks.size(); ++i) {
     const Task& t = pb.tasks[i];
-    const double res = t.residual(model_, data_);
+    const double res = t.residual(model_, data_, ws_->resid);
     TaskReport& tr = rep.tasks[i];
     tr.name = t.name;
     tr.type = t.type;
@@ -1079,6 +1091,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   taskScale_ = 1.0;
   optionalScale_ = 1.0;
   inSolve_ = false;
+  kinematics(pb, q); // the mass moments of the final posture, if they were left out
   SolveReport out = rep;
   out.reason = reason;
   out.iterations = it;

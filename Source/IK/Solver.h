@@ -195,6 +195,7 @@ private:
   /// evaluate() into rep (its residuals, violation, drift and balance; the rest untouched).
   void evaluate(const IKProblem& problem, const Eigen::VectorXd& q, SolveReport& rep);
   void kinematics(const IKProblem& problem, const Eigen::VectorXd& q);
+  bool needsMass(const IKProblem& problem) const;
   const Model& model_;
   SolverOptions options_;
   Data data_;

@@ -251,6 +251,11 @@ double Task::residual(const Model& model, const Data& data) const
   return compute(model, data, nullptr, nullptr, dx);
 }
 
+double Task::residual(const Model& model, const Data& data, Eigen::VectorXd& dx) const
+{
+  return compute(model, data, nullptr, nullptr, dx);
+}
+
 Task positionTask(const Model& m, const std::string& site, const Eigen::Vector3d& target, int level)
 {
   const Site& s = m.sites()[static_cast<size_t>(m.siteIndex(site))];

@@ -76,6 +76,8 @@ struct Task
                   Eigen::VectorXd& dx) const;
   /// Only the residual (no Jacobian is computed).
   double residual(const Model& model, const Data& data) const;
+  /// The same, with dx as working memory (a solver's, reused between calls).
+  double residual(const Model& model, const Data& data, Eigen::VectorXd& dx) const;
 
 private:
   double compute(const Model& model,

@@ -122,6 +122,7 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q)
     placeSegment(model, q, s, data.pose, data.axis, data.centre);
   finishMassProperties(model, data, data.pose, data.subtreeMoment);
   data.fkDone = true;
+  data.massDone = true;
 }
 
 Eigen::Matrix<double, 6, 1> baseCoordinates(const Model& model, const Eigen::Isometry3d& pelvisPose)
@@ -163,12 +164,14 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q,
   data.q.head<Model::kBaseDofs>() = baseCoordinates(model, data.pose[0]);
   data.root = root;
   data.fkDone = true;
+  data.massDone = true;
 }
 
 void updateForwardKinematics(const Model& model,
                              Data& data,
                              const Eigen::VectorXd& q,
-                             const Root& root)
+                             const Root& root,
+                             bool massProperties)
 {
   const bool floating = root.floating();
   if (!data.fkDone || data.q.size() != q.size() || data.root.segment != root.segment ||
@@ -180,8 +183,21 @@ void updateForwardKinematics(const Model& model,
   // parents first.
   const int ns = model.numSegments();
   const int first = floating ? 0 : Model::kBaseDofs;
-  if ((q.tail(q.size() - first).array() == data.q.tail(q.size() - first).array()).all())
+  // All the mass moments from the current frames, as forwardKinematics() sums them.
+  auto allMass = [&] {
+    if (floating) {
+      finishMassProperties(model, data, data.pose, data.subtreeMoment);
+    } else {
+      finishMassProperties(model, data, data.rawPose, data.rawMoment);
+      correctMassProperties(model, data);
+    }
+    data.massDone = true;
+  };
+  if ((q.tail(q.size() - first).array() == data.q.tail(q.size() - first).array()).all()) {
+    if (massProperties && !data.massDone)
+      allMass();
     return; // the same posture (the solver asks again after each step)
+  }
   // The changed DOFs mark their segments, and those mark their descendants.
   data.dirty.assign(static_cast<size_t>(ns), 0);
   for (int k = first; k < q.size(); ++k)
@@ -199,6 +215,23 @@ void updateForwardKinematics(const Model& model,
     return;
   }
   data.q.tail(q.size() - first) = q.tail(q.size() - first);
+  for (int s = 0; s < ns; ++s)
+    if (data.dirty[static_cast<size_t>(s)]) {
+      if (floating) {
+        placeSegment(model, data.q, s, data.pose, data.axis, data.centre);
+      } else {
+        placeSegment(model, data.q, s, data.rawPose, data.rawAxis, data.rawCentre);
+        correctSegment(model, data, s);
+      }
+    }
+  if (!massProperties) {
+    data.massDone = false;
+    return;
+  }
+  if (!data.massDone) {
+    allMass();
+    return;
+  }
   // The mass moments change for the moved segments and their ancestors.
   data.moved = data.dirty;
   for (int s = ns - 1; s > 0; --s) {
@@ -207,19 +240,11 @@ void updateForwardKinematics(const Model& model,
       data.moved[static_cast<size_t>(parent)] = 1;
   }
   if (floating) {
-    for (int s = 0; s < ns; ++s)
-      if (data.dirty[static_cast<size_t>(s)])
-        placeSegment(model, data.q, s, data.pose, data.axis, data.centre);
     finishMassProperties(model, data, data.pose, data.subtreeMoment, &data.moved);
-    return;
+  } else {
+    finishMassProperties(model, data, data.rawPose, data.rawMoment, &data.moved);
+    correctMassProperties(model, data, &data.moved);
   }
-  for (int s = 0; s < ns; ++s)
-    if (data.dirty[static_cast<size_t>(s)]) {
-      placeSegment(model, data.q, s, data.rawPose, data.rawAxis, data.rawCentre);
-      correctSegment(model, data, s);
-    }
-  finishMassProperties(model, data, data.rawPose, data.rawMoment, &data.moved);
-  correctMassProperties(model, data, &data.moved);
 }
 
 Root fixSegment(const Data& data, int segment)

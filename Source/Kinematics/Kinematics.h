@@ -52,6 +52,9 @@ struct Data
   /// and for a fixed root the segment frames, DOF axes and centres before the rigid root
   /// correction (the body placed by its joint angles alone) and that correction.
   bool fkDone = false;
+  /// subtreeMoment and com belong to the current frames (updateForwardKinematics() may leave
+  /// them out when asked to).
+  bool massDone = false;
   std::vector<Eigen::Isometry3d> rawPose;
   std::vector<Eigen::Vector3d> rawAxis, rawCentre, rawMoment;
   Eigen::Isometry3d rootCorrection = Eigen::Isometry3d::Identity();
@@ -69,11 +72,14 @@ void forwardKinematics(const Model& model, Data& data, const Eigen::VectorXd& q,
 /// faster when data holds the forward kinematics of a posture that differs from q in a few
 /// joints (an IK iteration on an arm): only the segments below a changed DOF are placed
 /// again. Falls back to the full computation when the root changed, when a changed DOF moves
-/// the fixed root segment, or when data holds no forward kinematics yet.
+/// the fixed root segment, or when data holds no forward kinematics yet. With massProperties
+/// false the subtree moments and the CoM may be left stale (data.massDone tells); a later call
+/// that asks for them computes them.
 void updateForwardKinematics(const Model& model,
                              Data& data,
                              const Eigen::VectorXd& q,
-                             const Root& root);
+                             const Root& root,
+                             bool massProperties = true);
 
 /// A Root that holds `segment` where the last FK put it.
 Root fixSegment(const Data& data, int segment);

@@ -202,13 +202,14 @@ TEST_CASE("incremental forward kinematics equals the full computation bit for bi
   // do not depend on the postures it solved before), for any root and any changed DOFs.
   const Model& m = human();
   std::mt19937 rng(2026);
-  auto same = [&](const Data& a, const Data& b) {
+  // mass: compare the subtree mass moments and the CoM too.
+  auto same = [&](const Data& a, const Data& b, bool mass = true) {
     bool ok = a.q.size() == b.q.size() && (a.q.array() == b.q.array()).all() &&
-              (a.com.array() == b.com.array()).all();
+              (!mass || (a.com.array() == b.com.array()).all());
     for (int s = 0; s < m.numSegments(); ++s) {
       const auto us = static_cast<size_t>(s);
       ok = ok && (a.pose[us].matrix().array() == b.pose[us].matrix().array()).all() &&
-           (a.subtreeMoment[us].array() == b.subtreeMoment[us].array()).all();
+           (!mass || (a.subtreeMoment[us].array() == b.subtreeMoment[us].array()).all());
     }
     for (int k = 0; k < m.numDofs(); ++k) {
       const auto uk = static_cast<size_t>(k);
@@ -243,10 +244,15 @@ TEST_CASE("incremental forward kinematics equals the full computation bit for bi
             m.joints()[static_cast<size_t>(m.dofs()[static_cast<size_t>(k)].joint)].child;
           changedRoot += m.isAncestorOrSelf(child, root.segment) ? 1 : 0;
         }
-        updateForwardKinematics(m, inc, q, root);
+        // Every fourth update leaves the mass moments out; the next one that asks for them
+        // must still get them right.
+        const bool mass = trial % 4 != 1;
+        updateForwardKinematics(m, inc, q, root, mass);
         forwardKinematics(m, full, q, root);
         INFO("trial " << trial);
-        REQUIRE(same(inc, full));
+        REQUIRE(same(inc, full, mass));
+        if (mass)
+          REQUIRE(inc.massDone);
       }
       if (!root.floating() && root.segment != m.segmentIndex("pelvis"))
         CHECK(changedRoot > 0); // the fall-back to the full computation was exercised
