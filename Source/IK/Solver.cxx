@@ -199,7 +199,13 @@ struct LevelSolver
     if (m <= 3) {
       // Padded by the identity: L = diag(L_m, I), L^-1 = diag(L_m^-1, I), exactly.
       Eigen::Matrix3d G3 = Eigen::Matrix3d::Identity();
-      G3.topLeftCorner(m, m).noalias() = Jh.lazyProduct(Jh.transpose());
+      if (m == 3) { // a position: the fixed-size product
+        const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>> J3(
+          Jh.data(), 3, Jh.cols());
+        G3.noalias() = J3.lazyProduct(J3.transpose());
+      } else {
+        G3.topLeftCorner(m, m).noalias() = Jh.lazyProduct(Jh.transpose());
+      }
       llt3.compute(G3);
       if (llt3.info() == Eigen::Success) {
         Linv3.setIdentity();
@@ -274,7 +280,7 @@ struct LevelSolver
     if (kind != General)
       return;
     const auto u = P.W.col(P.k - 1);
-    Ju.noalias() = Jh * u;
+    Ju.noalias() = Jh.lazyProduct(u);
     Jh.noalias() -= Ju * u.transpose();
     decomposed = false;
   }
@@ -303,12 +309,12 @@ struct LevelSolver
     if (wellConditioned) {
       const Eigen::Index m = Jh.rows();
       y3.setZero();
-      y3.head(m) = Linv3.topLeftCorner(m, m) * e;
-      tmp.noalias() = Linv3.topLeftCorner(m, m).transpose() * y3.head(m);
-      delta.noalias() = Jh.transpose() * tmp;
+      y3.head(m).noalias() = Linv3.topLeftCorner(m, m).lazyProduct(e);
+      tmp.noalias() = Linv3.topLeftCorner(m, m).transpose().lazyProduct(y3.head(m));
+      delta.noalias() = Jh.transpose().lazyProduct(tmp);
       return;
     }
-    Ue.noalias() = U.transpose() * e;
+    Ue.noalias() = U.transpose().lazyProduct(e);
     coef.setZero(s2.size());
     // The damping fades with the level's own error (as in Levenberg-Marquardt with
     // error-based damping, Sugihara 2011): far from the goal it keeps the steps bounded near
@@ -326,8 +332,8 @@ struct LevelSolver
       coef[k] = Ue[k] / (s2[k] + lambda2);
     }
     // delta = Jh^T U diag(coef): the damped least-squares increment.
-    tmp.noalias() = U * coef;
-    delta.noalias() = Jh.transpose() * tmp;
+    tmp.noalias() = U.lazyProduct(coef);
+    delta.noalias() = Jh.transpose().lazyProduct(tmp);
   }
 
   /// Takes the level out of P: P -= V V^T with V = Jh^T U_r Sigma_r^-1 (the right singular
@@ -343,14 +349,14 @@ struct LevelSolver
     if (wellConditioned) {
       const Eigen::Index m = Jh.rows();
       for (Eigen::Index k = 0; k < m; ++k) {
-        tmp.noalias() = Jh.transpose() * Linv3.row(k).head(m).transpose();
+        tmp.noalias() = Jh.transpose().lazyProduct(Linv3.row(k).head(m).transpose());
         P.take(tmp);
       }
       return;
     }
     for (Eigen::Index k = 0; k < s2.size(); ++k)
       if (std::sqrt(std::max(0.0, s2[k])) >= o.rankTolerance) {
-        tmp.noalias() = Jh.transpose() * (U.col(k) / std::sqrt(s2[k]));
+        tmp.noalias() = Jh.transpose().lazyProduct(U.col(k) / std::sqrt(s2[k]));
         P.take(tmp);
       }
   }
@@ -407,7 +413,8 @@ bool insertRow(const RowT& row,
     if (P.k == 0)
       cp.setZero(P.dim());
     else
-      cp.noalias() = -row.sign * (P.W.leftCols(P.k) * P.W.row(row.bound).head(P.k).transpose());
+      cp.noalias() =
+        -row.sign * P.W.leftCols(P.k).lazyProduct(P.W.row(row.bound).head(P.k).transpose());
     cp[row.bound] += row.sign;
   }
   const double n2 = cp.squaredNorm();
@@ -657,10 +664,10 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       }
       if (!spec.empty()) {
         level.start(J[l], identity[l], P);
-        ws.e.noalias() = dx[l] - J[l] * dq;
+        ws.e.noalias() = dx[l] - J[l].lazyProduct(dq);
         level.increment(ws.e, P, options_, errorScale, goalNorm[l], delta);
         ws.candidate = dq + delta;
-        ws.res.noalias() = dx[l] - J[l] * ws.candidate;
+        ws.res.noalias() = dx[l] - J[l].lazyProduct(ws.candidate);
         bool release = false;
         for (const auto& [i, col] : spec)
           if (col >= 0 && ws.res.dot(J[l] * P.W.col(col)) < -1e-12)
@@ -681,7 +688,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       level.start(J[l], identity[l], P);
     for (;;) {
       if (!fresh) {
-        ws.e.noalias() = dx[l] - J[l] * dq;
+        ws.e.noalias() = dx[l] - J[l].lazyProduct(dq);
         level.increment(ws.e, P, options_, errorScale, goalNorm[l], delta);
       }
       fresh = false;
