@@ -265,7 +265,7 @@ struct LevelSolver
       } else {
         JW.noalias() = J.lazyProduct(P.W.leftCols(P.k));
       }
-      Jh.noalias() -= JW.lazyProduct(P.W.leftCols(P.k).transpose());
+      Jh.noalias() -= JW * P.W.leftCols(P.k).transpose();
     }
   }
 

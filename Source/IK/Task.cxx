@@ -198,11 +198,15 @@ double Task::compute(const Model& model,
       break;
     }
     case TaskType::Posture: {
-      if (wantJ)
+      // A posture of every column's DOF in their order (a rest posture of the chain): J = I.
+      const bool identity = wantJ && cols && *cols == dofs;
+      if (identity)
+        J.setIdentity();
+      else if (wantJ)
         J.setZero();
       for (int r = 0; r < m; ++r) {
         const int k = dofs[static_cast<size_t>(r)];
-        if (wantJ) {
+        if (wantJ && !identity) {
           if (!cols)
             J(r, k) = 1.0;
           else
