@@ -383,6 +383,11 @@ struct IKSolver::Workspace
   std::vector<Row> rows;        ///< the hard constraints, linearized
   std::vector<char> inSet;      ///< rows in the working set
   std::vector<int> enteredAt;   ///< level at which a row joined it (-1: before the tasks)
+  // The equalities' initialization:
+  std::vector<size_t> eq;
+  Eigen::MatrixXd C, G, Linv, LC;
+  Eigen::VectorXd rc, y;
+  Eigen::LLT<Eigen::MatrixXd> llt;
 };
 
 IKSolver::IKSolver(const Model& model, SolverOptions options)
@@ -562,31 +567,55 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   restore.setZero(na);
   NullSpace& P = ws.P;
   P.reset(na);
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
   std::vector<char>& inSet = ws.inSet;
   inSet.assign(rows.size(), 0);
   {
-    std::vector<size_t> eq;
+    std::vector<size_t>& eq = ws.eq;
+    eq.clear();
     for (size_t i = 0; i < rows.size(); ++i)
       if (rows[i].equality)
         eq.push_back(i);
     if (!eq.empty()) {
-      Eigen::MatrixXd C(static_cast<Eigen::Index>(eq.size()), na);
-      Eigen::VectorXd rc(static_cast<Eigen::Index>(eq.size()));
+      Eigen::MatrixXd& C = ws.C;
+      Eigen::VectorXd& rc = ws.rc;
+      const Eigen::Index ne = static_cast<Eigen::Index>(eq.size());
+      C.resize(ne, na);
+      rc.resize(ne);
       for (size_t i = 0; i < eq.size(); ++i) {
         C.row(static_cast<Eigen::Index>(i)) = rows[eq[i]].c;
         rc[static_cast<Eigen::Index>(i)] = rows[eq[i]].r;
         inSet[eq[i]] = 1;
       }
-      eig.compute(C.lazyProduct(C.transpose()));
-      const Eigen::VectorXd& s2 = eig.eigenvalues();
-      const Eigen::MatrixXd& U = eig.eigenvectors();
-      for (Eigen::Index k = 0; k < s2.size(); ++k) {
-        if (!(s2[k] > options_.rankTolerance * options_.rankTolerance))
-          continue;
-        const Eigen::VectorXd v = C.transpose() * (U.col(k) / std::sqrt(s2[k]));
-        dq += v * (U.col(k).dot(rc) / std::sqrt(s2[k]));
-        P.take(v);
+      ws.G.noalias() = C.lazyProduct(C.transpose());
+      // Independent equalities (the supports, as a rule): the Cholesky factor G = L L^T gives
+      // dq0 = C^T L^-T L^-1 rc, and the rows of L^-1 C are an orthonormal basis of what they
+      // take. When G's smallest eigenvalue (at least 1 / |L^-1|_F^2) is not clearly positive,
+      // the eigen-decomposition leaves the dependent directions out.
+      ws.llt.compute(ws.G);
+      bool independent = false;
+      if (ws.llt.info() == Eigen::Success) {
+        ws.Linv.setIdentity(ne, ne);
+        ws.llt.matrixL().solveInPlace(ws.Linv);
+        const double traceInv = ws.Linv.squaredNorm();
+        independent = std::isfinite(traceInv) && traceInv * 1e-8 < 1.0;
+      }
+      if (independent) {
+        ws.LC.noalias() = ws.Linv.triangularView<Eigen::Lower>() * C;
+        ws.y.noalias() = ws.Linv.triangularView<Eigen::Lower>() * rc;
+        dq.noalias() = ws.LC.transpose() * ws.y;
+        for (Eigen::Index k = 0; k < ne; ++k)
+          P.take(ws.LC.row(k).transpose());
+      } else {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ws.G);
+        const Eigen::VectorXd& s2 = eig.eigenvalues();
+        const Eigen::MatrixXd& U = eig.eigenvectors();
+        for (Eigen::Index k = 0; k < s2.size(); ++k) {
+          if (!(s2[k] > options_.rankTolerance * options_.rankTolerance))
+            continue;
+          const Eigen::VectorXd v = C.transpose() * (U.col(k) / std::sqrt(s2[k]));
+          dq += v * (U.col(k).dot(rc) / std::sqrt(s2[k]));
+          P.take(v);
+        }
       }
       rep.feasible = (C * dq - rc).cwiseAbs().maxCoeff() < 1e-7;
       if (!rep.feasible)

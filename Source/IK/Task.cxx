@@ -117,6 +117,17 @@ double Task::compute(const Model& model,
   const int n = cols ? static_cast<int>(cols->size()) : model.numDofs();
   const int m = rows();
   const bool wantJ = Jout != nullptr;
+  // onlyDofs: the other columns are zero, and are not computed (-1 in the column list).
+  std::vector<int> masked;
+  if (wantJ && !onlyDofs.empty()) {
+    masked.resize(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      const int k = cols ? (*cols)[static_cast<size_t>(j)] : j;
+      masked[static_cast<size_t>(j)] =
+        std::find(onlyDofs.begin(), onlyDofs.end(), k) == onlyDofs.end() ? -1 : k;
+    }
+    cols = &masked;
+  }
   Eigen::MatrixXd scratch;
   Eigen::MatrixXd& J = wantJ ? *Jout : scratch;
   if (wantJ)
@@ -233,12 +244,6 @@ double Task::compute(const Model& model,
       break;
     }
   }
-  if (wantJ && !onlyDofs.empty())
-    for (int j = 0; j < n; ++j) {
-      const int k = cols ? (*cols)[static_cast<size_t>(j)] : j;
-      if (std::find(onlyDofs.begin(), onlyDofs.end(), k) == onlyDofs.end())
-        J.col(j).setZero();
-    }
   dx *= gain;
   clampNorm(dx, maxStep);
   if (weight != 1.0) {

@@ -284,6 +284,8 @@ Eigen::Vector3d pointColumn(const Model& model,
                             const Eigen::Vector3d& p,
                             int k)
 {
+  if (k < 0)
+    return Eigen::Vector3d::Zero();
   const int sign = motionSign(model, data, k, segment);
   if (sign == 0)
     return Eigen::Vector3d::Zero();
@@ -296,6 +298,8 @@ Eigen::Vector3d pointColumn(const Model& model,
 /// Column k of the angular Jacobian.
 Eigen::Vector3d angularColumn(const Model& model, const Data& data, int segment, int k)
 {
+  if (k < 0)
+    return Eigen::Vector3d::Zero();
   const auto uk = static_cast<size_t>(k);
   if (model.dofs()[uk].type == DofType::Prismatic)
     return Eigen::Vector3d::Zero();
@@ -306,6 +310,8 @@ Eigen::Vector3d angularColumn(const Model& model, const Data& data, int segment,
 /// Column k of the CoM Jacobian.
 Eigen::Vector3d comColumn(const Model& model, const Data& data, int k)
 {
+  if (k < 0)
+    return Eigen::Vector3d::Zero();
   const auto uk = static_cast<size_t>(k);
   const Dof& dof = model.dofs()[uk];
   const double M = model.totalMass();

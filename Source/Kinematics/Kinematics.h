@@ -107,7 +107,8 @@ void angularJacobian(const Model& model, const Data& data, int segment, Eigen::M
 void comJacobian(const Model& model, const Data& data, Eigen::MatrixXd& J);
 
 /// The same Jacobians restricted to some DOFs: 3 x dofs.size(), column j for DOF dofs[j] (an
-/// IK chain's active DOFs; the full ones' columns, computed alone).
+/// IK chain's active DOFs; the full ones' columns, computed alone); a negative entry gives a
+/// zero column.
 void pointJacobian(const Model& model,
                    const Data& data,
                    int segment,

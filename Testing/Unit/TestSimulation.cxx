@@ -104,10 +104,15 @@ TEST_CASE("the joint speed bound holds; runs are deterministic", "[simulation]")
   CHECK(a.peakFatigue == b.peakFatigue);
 }
 
-TEST_CASE("tonus 0 and 1 give different final postures, tonus 0 nearer the joint limits",
+TEST_CASE("tonus 0 leans on the passive torques: nearer the joint limits than tonus 1",
           "[simulation][tonus]")
 {
-  Scenario sc = scenario("contrapposto");
+  // Seed §5.3.2: tonus 0 lowers the active torque by the passive torques of tendons and
+  // ligaments alone, which are large near the joint limits; tonus 1 by the active ones. In the
+  // lifting scenario the difference is wide (final limit distance about 0.18 against 0.27,
+  // mean passive torque about 300 against 170 N m). The quiet stance of `contrapposto` is not
+  // used here: which of its slouches tonus 0 and 1 end in changes with the last bits of the IK.
+  Scenario sc = scenario("lifting");
   sc.tonus = 0.0;
   const SimulationResult passive = simulate(human(), sc);
   sc.tonus = 1.0;
@@ -115,7 +120,16 @@ TEST_CASE("tonus 0 and 1 give different final postures, tonus 0 nearer the joint
   const Eigen::VectorXd& q0 = passive.frames.back().q;
   const Eigen::VectorXd& q1 = active.frames.back().q;
   CHECK((q0 - q1).cwiseAbs().maxCoeff() > 5 * M_PI / 180);
-  CHECK(limitDistance(human(), q0) < limitDistance(human(), q1));
+  CHECK(limitDistance(human(), q0) < limitDistance(human(), q1) - 0.03);
+  // Mean total passive torque over the second half of the run.
+  auto meanPassive = [](const SimulationResult& r) {
+    double sum = 0.0;
+    int n = 0;
+    for (size_t i = r.frames.size() / 2; i < r.frames.size(); ++i, ++n)
+      sum += r.frames[i].loads.passive.cwiseAbs().sum();
+    return sum / std::max(1, n);
+  };
+  CHECK(meanPassive(passive) > 1.3 * meanPassive(active));
 }
 
 TEST_CASE("scenario files are validated", "[simulation][errors]")
