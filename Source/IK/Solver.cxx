@@ -418,8 +418,8 @@ bool insertRow(const RowT& row,
     if (P.k == 0)
       cp.setZero(P.dim());
     else
-      cp.noalias() =
-        -row.sign * P.W.leftCols(P.k).lazyProduct(P.W.row(row.bound).head(P.k).transpose());
+      cp.noalias() = P.W.leftCols(P.k) * P.W.row(row.bound).head(P.k).transpose();
+    cp *= -row.sign;
     cp[row.bound] += row.sign;
   }
   const double n2 = cp.squaredNorm();
@@ -633,10 +633,11 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     for (size_t i = 0; i < rows.size(); ++i) {
       if (inSet[i])
         continue;
-      const double norm = rows[i].norm;
-      if (norm < 1e-12)
-        continue;
-      const double v = (rows[i].dot(x) - rows[i].r) / norm;
+      const Row& row = rows[i];
+      // A joint limit (|c| = 1) without the call of Row::dot.
+      const double v = row.bound >= 0     ? row.sign * x[row.bound] - row.r
+                       : row.norm < 1e-12 ? -1.0
+                                          : (row.c.dot(x) - row.r) / row.norm;
       if (v > worstViolation) {
         worstViolation = v;
         worst = i;
