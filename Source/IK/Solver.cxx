@@ -211,7 +211,9 @@ struct LevelSolver
         Linv3.setIdentity();
         llt3.matrixL().solveInPlace(Linv3);
         const double traceInv = Linv3.topLeftCorner(m, m).squaredNorm();
-        const double eps = o.dampingThreshold;
+        // Above the damping threshold and the rank tolerance both (a caller may turn the
+        // damping off: the rank test still applies then).
+        const double eps = std::max(o.dampingThreshold, o.rankTolerance);
         if (std::isfinite(traceInv) && traceInv * eps * eps * (1.0 + 1e-9) < 1.0) {
           wellConditioned = true;
           return;
@@ -442,6 +444,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
   q = data_.q;
   time_ += dt;
   rep.time = time_;
+  activeIds_.clear(); // none, unless the working set below has some
   if (na == 0)
     return rep;
 
@@ -484,8 +487,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
     }
     const Task& only = pb.tasks[static_cast<size_t>(order[first].second)];
     goalNorm[levels] = std::sqrt(goal2);
-    identity[levels] =
-      last - first == 1 && only.type == TaskType::Posture && only.weight == 1.0 && only.dofs == act;
+    identity[levels] = last - first == 1 && only.type == TaskType::Posture && only.weight == 1.0 &&
+                       only.onlyDofs.empty() && only.dofs == act;
     ++levels;
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace fik {
 
@@ -193,7 +194,14 @@ void updateForwardKinematics(const Model& model,
     }
     data.massDone = true;
   };
-  if ((q.tail(q.size() - first).array() == data.q.tail(q.size() - first).array()).all()) {
+  // Compared bit for bit: -0 and +0 differ (they can give differently signed zeros in a
+  // frame), and a NaN left where it was changes nothing.
+  const auto sameBits = [&](int k) {
+    return std::memcmp(&q.coeffRef(k), &data.q.coeffRef(k), sizeof(double)) == 0;
+  };
+  if (std::memcmp(q.data() + first,
+                  data.q.data() + first,
+                  sizeof(double) * static_cast<size_t>(q.size() - first)) == 0) {
     if (massProperties && !data.massDone)
       allMass();
     return; // the same posture (the solver asks again after each step)
@@ -201,7 +209,7 @@ void updateForwardKinematics(const Model& model,
   // The changed DOFs mark their segments, and those mark their descendants.
   data.dirty.assign(static_cast<size_t>(ns), 0);
   for (int k = first; k < q.size(); ++k)
-    if (!(q[k] == data.q[k])) { // NaN counts as a change
+    if (!sameBits(k)) {
       const int joint = model.dofs()[static_cast<size_t>(k)].joint;
       data.dirty[static_cast<size_t>(model.joints()[static_cast<size_t>(joint)].child)] = 1;
     }

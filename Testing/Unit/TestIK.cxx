@@ -233,6 +233,17 @@ TEST_CASE("a user equality holds exactly and a user inequality holds", "[ik][con
   CHECK(r.maxConstraintViolation < 1e-9);
   CHECK(std::find(r.activeConstraints.begin(), r.activeConstraints.end(), "shoulder flexion cap") !=
         r.activeConstraints.end());
+  SECTION("a following solve with no active DOFs reports none of them")
+  {
+    // The active constraints of a step are cleared even when the step has nothing to move
+    // (they named the last problem's constraints, out of this one's range).
+    IKProblem still = p;
+    still.activeDofs.clear();
+    still.constraints.clear();
+    Eigen::VectorXd q2 = setup.startPosture();
+    const SolveReport r2 = solver.solve(still, q2);
+    CHECK(r2.activeConstraints.empty());
+  }
 }
 
 TEST_CASE("one step is the filtered damped least-squares step of the SVD", "[ik][singular]")

@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstring>
+
 using namespace fik;
 
 namespace {
@@ -202,19 +205,22 @@ TEST_CASE("incremental forward kinematics equals the full computation bit for bi
   // do not depend on the postures it solved before), for any root and any changed DOFs.
   const Model& m = human();
   std::mt19937 rng(2026);
-  // mass: compare the subtree mass moments and the CoM too.
+  // Byte for byte (== would let -0 pass for +0); mass: the subtree mass moments and the CoM
+  // too.
+  auto bytes = [](const auto& x, const auto& y) {
+    return x.size() == y.size() &&
+           std::memcmp(x.data(), y.data(), sizeof(double) * static_cast<size_t>(x.size())) == 0;
+  };
   auto same = [&](const Data& a, const Data& b, bool mass = true) {
-    bool ok = a.q.size() == b.q.size() && (a.q.array() == b.q.array()).all() &&
-              (!mass || (a.com.array() == b.com.array()).all());
+    bool ok = bytes(a.q, b.q) && (!mass || bytes(a.com, b.com));
     for (int s = 0; s < m.numSegments(); ++s) {
       const auto us = static_cast<size_t>(s);
-      ok = ok && (a.pose[us].matrix().array() == b.pose[us].matrix().array()).all() &&
-           (!mass || (a.subtreeMoment[us].array() == b.subtreeMoment[us].array()).all());
+      ok = ok && bytes(a.pose[us].matrix(), b.pose[us].matrix()) &&
+           (!mass || bytes(a.subtreeMoment[us], b.subtreeMoment[us]));
     }
     for (int k = 0; k < m.numDofs(); ++k) {
       const auto uk = static_cast<size_t>(k);
-      ok = ok && (a.axis[uk].array() == b.axis[uk].array()).all() &&
-           (a.centre[uk].array() == b.centre[uk].array()).all();
+      ok = ok && bytes(a.axis[uk], b.axis[uk]) && bytes(a.centre[uk], b.centre[uk]);
     }
     return ok;
   };
@@ -256,6 +262,41 @@ TEST_CASE("incremental forward kinematics equals the full computation bit for bi
       }
       if (!root.floating() && root.segment != m.segmentIndex("pelvis"))
         CHECK(changedRoot > 0); // the fall-back to the full computation was exercised
+    }
+  }
+  SECTION("only the segments below a changed DOF are placed again")
+  {
+    // A wrist DOF with the pelvis held: the hand alone (so the update did not fall back to
+    // the full computation, which would pass the comparisons above just as well).
+    Data inc(m);
+    Eigen::VectorXd q = test::randomPosture(m, rng);
+    const Root pelvis = fixSegment(start, m.segmentIndex("pelvis"));
+    updateForwardKinematics(m, inc, q, pelvis);
+    q[m.dofIndex("r_wrist_flexion")] += 0.2;
+    updateForwardKinematics(m, inc, q, pelvis);
+    for (int s = 0; s < m.numSegments(); ++s)
+      CHECK(int(inc.dirty[static_cast<size_t>(s)]) == int(s == m.segmentIndex("r_hand")));
+    // -0 for +0 counts as a change (it can change the sign of a zero in a frame).
+    q[m.dofIndex("r_elbow_flexion")] = 0.0;
+    updateForwardKinematics(m, inc, q, pelvis);
+    q[m.dofIndex("r_elbow_flexion")] = -0.0;
+    updateForwardKinematics(m, inc, q, pelvis);
+    CHECK(std::signbit(inc.q[m.dofIndex("r_elbow_flexion")]));
+  }
+  SECTION("roots switched within a sequence")
+  {
+    Data inc(m), full(m);
+    Eigen::VectorXd q = test::randomPosture(m, rng);
+    const char* names[] = { "pelvis", "l_foot", "", "r_thigh", "r_foot", "pelvis", "" };
+    for (int trial = 0; trial < 70; ++trial) {
+      const char* name = names[trial % 7];
+      const Root root = *name ? fixSegment(start, m.segmentIndex(name)) : Root{};
+      q[std::uniform_int_distribution<int>(0, m.numDofs() - 1)(rng)] +=
+        std::uniform_real_distribution<double>(-0.3, 0.3)(rng);
+      updateForwardKinematics(m, inc, q, root, trial % 3 != 0);
+      forwardKinematics(m, full, q, root);
+      INFO("trial " << trial << ", root " << (*name ? name : "floating"));
+      REQUIRE(same(inc, full, trial % 3 != 0));
     }
   }
   SECTION("a different root or a fresh Data computes everything")
