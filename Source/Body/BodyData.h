@@ -19,6 +19,9 @@ struct DeLevaSegment
   double rLongitudinal;
 };
 
+/// de Leva (1996) Table 4 for one sex: the reference subject's stature and mass and the ten
+/// segments the default human is built from (lengths scaled by H / stature, masses as fractions
+/// of the body mass M).
 struct DeLevaTable
 {
   double stature;            ///< m, de Leva's reference subject
@@ -98,6 +101,9 @@ inline constexpr double kGripPalmarRatio = 0.0086;
 /// Heel behind the ankle joint centre, as a fraction of the foot length.
 inline constexpr double kHeelBehindAnkleFraction = 0.22;
 
+/// Strength of one half-joint in kDofSpecs: a maximum voluntary torque (N·m at de Leva's
+/// reference subject) and its citation. buildDefaultHuman scales it by (M / reference mass)
+/// (H / reference stature); it is 0 and unused where an Anderson curve (kAnderson) applies.
 struct StrengthSpec
 {
   double torque; ///< N·m, for the sex's reference subject of de Leva (scaled by M·H)

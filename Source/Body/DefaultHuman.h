@@ -20,6 +20,8 @@ enum class Sex
   Female
 };
 
+/// Sex, stature and body mass of the default human (buildDefaultHuman); checkHumanParameters
+/// gives the accepted ranges.
 struct HumanParameters
 {
   Sex sex = Sex::Male;

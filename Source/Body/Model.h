@@ -57,6 +57,9 @@ struct HalfJoint
   bool operator==(const HalfJoint& o) const;
 };
 
+/// One degree of freedom of a joint: a rotation about `axis` (a translation along it only for
+/// the floating base), its limits and rest value in rad (m for translations), and its two
+/// half-joints, one per direction of motion.
 struct Dof
 {
   std::string name; ///< e.g. "r_shoulder_flexion": unique in the model
@@ -71,6 +74,8 @@ struct Dof
   bool operator==(const Dof& o) const;
 };
 
+/// The joint by which a segment hangs from its parent segment (or the world, for the floating
+/// base): its centre, and the numDofs consecutive DOFs from firstDof that it applies in order.
 struct Joint
 {
   std::string name; ///< H-Anim joint name, e.g. "r_shoulder", "vl5"
@@ -83,6 +88,8 @@ struct Joint
   bool operator==(const Joint& o) const;
 };
 
+/// A rigid segment of the body tree: its parent and inboard joint, and its inertial parameters
+/// (mass, CoM, inertia about the CoM) in its own frame, whose origin is the inboard joint's centre.
 struct Segment
 {
   std::string name;                                  ///< H-Anim segment name, e.g. "r_upperarm"
@@ -120,6 +127,8 @@ struct ModelDescription
   std::vector<Site> sites;
 };
 
+/// An articulated body: segments, joints, DOFs and sites, validated and indexed by name (frames
+/// and half-joints: see the header comment). Immutable once built; threads may share it.
 class Model
 {
 public:

@@ -14,6 +14,8 @@
 
 namespace fik {
 
+/// Reads checked values from one JSON document (a model, strategy or scenario file). Every
+/// problem throws ModelError naming the kind of file, its origin and a JSON pointer (`where`).
 class JsonReader
 {
 public:

@@ -12,12 +12,15 @@ namespace fik {
 /// Fatigue parameters of every half-joint of a model, from its groups (fatigueParameters).
 std::vector<FatigueParameters> halfJointParameters(const Model& model);
 
+/// The fatigue state of every half-joint at one time of a hold (holdPosture).
 struct HoldSample
 {
   double time = 0.0;                ///< s
   std::vector<FatigueState> states; ///< per half-joint
 };
 
+/// What holdPosture returns: the held posture's loads, the sampled 3CC-r states, and per
+/// half-joint the endurance time, with the most fatigued and the weakest half-joints picked out.
 struct HoldResult
 {
   JointLoads loads;                ///< torques and target loads of the held posture

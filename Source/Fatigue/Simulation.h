@@ -35,16 +35,18 @@ struct Scenario
   std::string hand = "right";
   bool hasGoal = false;
   Eigen::Vector3d goal = Eigen::Vector3d::Zero(); ///< the reaching hand's grip target
+  /// A further position task at level 1: the site brought to a world target.
   struct Extra
   {
-    std::string site;
-    Eigen::Vector3d target;
+    std::string site;       ///< site name, e.g. "l_grip"
+    Eigen::Vector3d target; ///< world frame (m)
   };
   std::vector<Extra> extraTasks; ///< more grip targets (the other hand), level 1
+  /// A mass held at a site: its weight (kg times g) acts downwards there (massAtSite).
   struct Load
   {
-    std::string site;
-    double kg;
+    std::string site; ///< site name, e.g. "r_grip"
+    double kg;        ///< held mass (kg), in [0, 200]
   };
   std::vector<Load> loads;
   std::map<std::string, double> initialPostureDeg; ///< overrides of the strategy's start
@@ -67,19 +69,23 @@ Scenario readScenarioString(const std::string& text, const std::string& origin);
 /// Checks the values (finite, in range); throws fik::Error naming the problem.
 void checkScenario(const Scenario& s);
 
+/// One recorded time step of simulate: the posture, its torques and half-joint loads, every
+/// half-joint's 3CC-r state and constraint state, and the task and balance checks.
 struct SimulationFrame
 {
-  double time = 0.0;
-  Eigen::VectorXd q;
+  double time = 0.0; ///< s
+  Eigen::VectorXd q; ///< posture (rad; m for the base translations)
   JointLoads loads;
   std::vector<FatigueState> fatigue; ///< per half-joint
   std::vector<char> constraintOn;    ///< per half-joint hysteresis state
   int constrained = -1;              ///< the half-joint whose constraint is in force
   double maxTaskError = 0.0;         ///< m, largest position-task residual
   double supportDrift = 0.0;         ///< m
-  bool comInSupport = true;
+  bool comInSupport = true;          ///< CoM over the support polygon (true without a polygon)
 };
 
+/// What simulate returns: the recorded frames and the run's summary figures (fatigue, task
+/// error, constraint activations, joint speed).
 struct SimulationResult
 {
   std::vector<SimulationFrame> frames; ///< recorded frames, the first at t = 0
@@ -88,7 +94,7 @@ struct SimulationResult
   double maxTaskError = 0.0;           ///< m, over time (after the initial reach)
   int activations = 0;                 ///< times a half-joint's constraint switched on
   double maxJointSpeed = 0.0;          ///< rad/s, largest over the run
-  bool initialReached = true;
+  bool initialReached = true;          ///< the t = 0 solve met every position task within 5 mm
 };
 
 /// Runs a scenario on `model`. Progress (0..1) goes to `progress` when given. `ik` sets the

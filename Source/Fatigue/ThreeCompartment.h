@@ -22,6 +22,8 @@
 
 namespace fik {
 
+/// The 3CC-r parameters of one joint group (see fatigueParameters), rates and gains in 1/s, with
+/// their citation. The defaults are the "general" set.
 struct FatigueParameters
 {
   std::string group;  ///< joint group, e.g. "shoulder"
@@ -40,6 +42,8 @@ FatigueParameters fatigueParameters(const std::string& group);
 /// The groups fatigueParameters knows.
 std::vector<std::string> fatigueGroups();
 
+/// The 3CC-r state of one half-joint: the fractions of its motor-unit pool that are active (MA),
+/// fatigued (MF) and resting (MR), summing to 1. The default is the rested state.
 struct FatigueState
 {
   double MA = 0.0;                                    ///< active

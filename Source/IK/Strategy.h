@@ -15,16 +15,21 @@
 
 namespace fik {
 
+/// One task of a strategy file: the Task (type, level, gain, tolerances...) and the name
+/// patterns and target kind that ReachSetup resolves against the model and the hand.
 struct StrategyTask
 {
-  Task task;                                              ///< with names resolved at build time
-  std::string site;                                       ///< site name pattern (position, look_at)
-  std::string targetKind;                                 ///< "goal", "support_center", "fixed"
+  Task task;              ///< with names resolved at build time
+  std::string site;       ///< site name pattern (position, look_at)
+  std::string targetKind; ///< "goal" (position, look-at); "support_center", "start" (CoM)
   std::vector<std::pair<std::string, double>> postureDeg; ///< posture: name pattern -> deg
-  bool rest = false;                 ///< posture task towards the rest posture of all active DOFs
+  bool rest = false; ///< "dofs_deg": "rest": towards the start posture, all active DOFs
   std::vector<std::string> onlyDofs; ///< DOF patterns the task may use (empty: all)
 };
 
+/// A reaching strategy as read from a strategy file: root, start posture, supports, balance
+/// polygon, chains and tasks. Names are patterns ('*', "{side}", "{other}") and posture angles
+/// stay in degrees, as in the file; ReachSetup binds it to a model, a chain and a hand.
 struct Strategy
 {
   std::string name;

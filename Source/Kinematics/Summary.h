@@ -5,6 +5,9 @@
 
 namespace fik {
 
+/// Anthropometric figures of a model in its zero posture (summarize), in SI units. It needs the
+/// default human's limb segment names (r_upperarm, r_hand, r_thigh...); measures that need a
+/// missing site (vertex, r_fingertip) are 0.
 struct ModelSummary
 {
   int dof = 0;      ///< configuration size, floating base included

@@ -3,17 +3,17 @@
 Fails when doxygen fails, when it warns about anything but a missing comment (a broken
 reference, a bad command, an unknown parameter name...), when a class of the VTK module
 (Filters/) is undocumented, when the core has more undocumented classes than
-MAX_UNDOCUMENTED_CORE_CLASSES (lower it as comments are written), or when the main pages are
-missing from the output."""
+MAX_UNDOCUMENTED_CORE_CLASSES (now 0: every class and struct of the core has a comment), or when
+the main pages are missing from the output."""
 import os
 import re
 import shutil
 import subprocess
 import sys
 
-# Undocumented classes and structs of the core (Source/) when this test was written; a class
-# added without a comment fails the test.
-MAX_UNDOCUMENTED_CORE_CLASSES = 30
+# Undocumented classes and structs of the core (Source/): every one now has a comment, so any
+# new core class or struct added without a comment fails the test.
+MAX_UNDOCUMENTED_CORE_CLASSES = 0
 
 doxygen, doxyfile, output = sys.argv[1:4]
 shutil.rmtree(output, ignore_errors=True)
