@@ -579,6 +579,10 @@ int run(int samples, int rounds)
         r.reason += ", support drift " + std::to_string(res.supportDrift) + " m";
       if (res.maxConstraintViolation > 1e-9)
         r.reason += ", constraint violation " + std::to_string(res.maxConstraintViolation);
+      if (res.insideSegment >= 0)
+        r.reason += ", goal inside the " +
+                    model.segments()[static_cast<size_t>(res.insideSegment)].name +
+                    " (body volume)";
       return r;
     });
   }
