@@ -165,6 +165,20 @@ struct NullSpace
   bool allTaken = false;
 };
 
+/// Cholesky factor G = L L^T (G's first m rows and columns, padded by the identity beyond
+/// them), Linv = L^-1, and trace(G^-1) = |L^-1|_F^2 over those rows: its inverse bounds G's
+/// smallest eigenvalue from below. Infinity when G is not numerically positive definite.
+template<typename M>
+double choleskyTraceInverse(const M& G, Eigen::Index m, Eigen::LLT<M>& llt, M& Linv)
+{
+  llt.compute(G);
+  if (llt.info() != Eigen::Success)
+    return std::numeric_limits<double>::infinity();
+  Linv.setIdentity(G.rows(), G.cols());
+  llt.matrixL().solveInPlace(Linv);
+  return Linv.topLeftCorner(m, m).squaredNorm();
+}
+
 /// Numerically filtered damped least-squares increment of one level in the null space P
 /// (increment()), and then the projector update with the undamped pseudo-inverse (project(),
 /// from the same decomposition), see Solver.h. Holds its working matrices, so that the
@@ -206,18 +220,13 @@ struct LevelSolver
       } else {
         G3.topLeftCorner(m, m).noalias() = Jh.lazyProduct(Jh.transpose());
       }
-      llt3.compute(G3);
-      if (llt3.info() == Eigen::Success) {
-        Linv3.setIdentity();
-        llt3.matrixL().solveInPlace(Linv3);
-        const double traceInv = Linv3.topLeftCorner(m, m).squaredNorm();
-        // Above the damping threshold and the rank tolerance both (a caller may turn the
-        // damping off: the rank test still applies then).
-        const double eps = std::max(o.dampingThreshold, o.rankTolerance);
-        if (std::isfinite(traceInv) && traceInv * eps * eps * (1.0 + 1e-9) < 1.0) {
-          wellConditioned = true;
-          return;
-        }
+      const double traceInv = choleskyTraceInverse(G3, m, llt3, Linv3);
+      // Above the damping threshold and the rank tolerance both (a caller may turn the
+      // damping off: the rank test still applies then).
+      const double eps = std::max(o.dampingThreshold, o.rankTolerance);
+      if (std::isfinite(traceInv) && traceInv * eps * eps * (1.0 + 1e-9) < 1.0) {
+        wellConditioned = true;
+        return;
       }
       G3.bottomRightCorner(3 - m, 3 - m).setZero(); // the padding, by zeros now
       eig3.compute(G3);
@@ -594,15 +603,8 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt)
       // dq0 = C^T L^-T L^-1 rc, and the rows of L^-1 C are an orthonormal basis of what they
       // take. When G's smallest eigenvalue (at least 1 / |L^-1|_F^2) is not clearly positive,
       // the eigen-decomposition leaves the dependent directions out.
-      ws.llt.compute(ws.G);
-      bool independent = false;
-      if (ws.llt.info() == Eigen::Success) {
-        ws.Linv.setIdentity(ne, ne);
-        ws.llt.matrixL().solveInPlace(ws.Linv);
-        const double traceInv = ws.Linv.squaredNorm();
-        independent = std::isfinite(traceInv) && traceInv * 1e-8 < 1.0;
-      }
-      if (independent) {
+      const double traceInv = choleskyTraceInverse(ws.G, ne, ws.llt, ws.Linv);
+      if (std::isfinite(traceInv) && traceInv * 1e-8 < 1.0) {
         ws.LC.noalias() = ws.Linv.triangularView<Eigen::Lower>() * C;
         ws.y.noalias() = ws.Linv.triangularView<Eigen::Lower>() * rc;
         dq.noalias() = ws.LC.transpose() * ws.y;

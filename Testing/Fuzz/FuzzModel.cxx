@@ -156,11 +156,7 @@ void consume(const Model& m)
   static const Strategy direct = loadStrategy("direct");
   try {
     const ReachSetup setup(m, direct, "arm", Hand::Right);
-    SolverOptions o;
-    o.maxIterations = 4;
-    o.restarts = 0;
-    IKSolver solver(m, o);
-    const ReachResult r = reach(solver, setup, Eigen::Vector3d(0.4, 1.1, 0.3));
+    const ReachResult r = fuzz::boundedReach(m, setup, Eigen::Vector3d(0.4, 1.1, 0.3), 4);
     FIK_FUZZ_CHECK(fuzz::finite(r.posture), "reach posture");
     FIK_FUZZ_CHECK(!std::isnan(r.positionError), "reach error");
     checkLoads(jointLoads(m, passive, r.posture, setup.contactSegments(), loads, d));

@@ -35,11 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       try {
         const ReachSetup setup(human, st, chain, hand);
         FIK_FUZZ_CHECK(fuzz::finite(setup.startPosture()), "start posture");
-        SolverOptions o;
-        o.maxIterations = 6;
-        o.restarts = 0;
-        IKSolver solver(human, o);
-        const ReachResult r = reach(solver, setup, Eigen::Vector3d(0.4, 1.0, 0.2));
+        const ReachResult r = fuzz::boundedReach(human, setup, Eigen::Vector3d(0.4, 1.0, 0.2), 6);
         FIK_FUZZ_CHECK(fuzz::finite(r.posture), "reach posture");
         FIK_FUZZ_CHECK(std::isfinite(r.positionError), "reach error");
         Data d(human);

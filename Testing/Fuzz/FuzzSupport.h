@@ -4,6 +4,8 @@
 // finite, a written file that does not read back...).
 #pragma once
 
+#include "IK/Strategy.h"
+
 #include <Eigen/Core>
 
 #include <cstdio>
@@ -35,6 +37,20 @@ template<typename Derived>
 bool noNaN(const Eigen::DenseBase<Derived>& m)
 {
   return !m.hasNaN();
+}
+
+/// A reach query cut short (a few iterations, no restarts): what a fuzzed file feeds into the
+/// solver, at a bounded cost per input.
+inline ReachResult boundedReach(const Model& model,
+                                const ReachSetup& setup,
+                                const Eigen::Vector3d& goal,
+                                int maxIterations)
+{
+  SolverOptions o;
+  o.maxIterations = maxIterations;
+  o.restarts = 0;
+  IKSolver solver(model, o);
+  return reach(solver, setup, goal);
 }
 
 } // namespace fik::fuzz
