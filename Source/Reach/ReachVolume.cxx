@@ -106,8 +106,6 @@ struct Builder
   ReachVolume& vol;
   const int N; // cells per side at the finest level
   std::unordered_map<std::uint64_t, int> index;
-  std::vector<int> seedOf;     // per corner: the corner whose posture seeds it (-1: start posture)
-  std::vector<char> evaluated; // per corner: solved at an earlier level
 
   std::uint64_t key(const Lattice& l) const
   {
@@ -122,8 +120,8 @@ struct Builder
     return vol.bounds.min() + h * Eigen::Vector3d(l[0], l[1], l[2]);
   }
 
-  /// The corner's index, created (pending) if new; `seed` proposes a seed corner.
-  int corner(const Lattice& l, std::vector<int>& pending, int seed)
+  /// The corner's index, created (pending) if new.
+  int corner(const Lattice& l, std::vector<int>& pending)
   {
     const auto [it, fresh] = index.emplace(key(l), static_cast<int>(vol.corners.size()));
     if (fresh) {
@@ -131,21 +129,7 @@ struct Builder
       c.lattice = l;
       c.position = position(l);
       vol.corners.push_back(std::move(c));
-      seedOf.push_back(seed);
-      evaluated.push_back(0);
       pending.push_back(it->second);
-    } else if (seed >= 0 && !evaluated[static_cast<size_t>(it->second)]) {
-      // Keep the nearest proposed seed (ties: the lower index): deterministic.
-      int& s = seedOf[static_cast<size_t>(it->second)];
-      const Eigen::Vector3d& p = vol.corners[static_cast<size_t>(it->second)].position;
-      if (s < 0)
-        s = seed;
-      else {
-        const double ds = (vol.corners[static_cast<size_t>(s)].position - p).squaredNorm();
-        const double dn = (vol.corners[static_cast<size_t>(seed)].position - p).squaredNorm();
-        if (dn < ds || (dn == ds && seed < s))
-          s = seed;
-      }
     }
     return it->second;
   }
@@ -170,12 +154,15 @@ ReachVolume buildReachVolume(const Model& model,
   vol.maxDepth = opt.maxDepth;
   vol.minDepth = opt.minDepth;
   const int D = opt.maxDepth, N = 1 << D;
-  Builder b{ model, setup, opt, vol, N, {}, {}, {} };
+  Builder b{ model, setup, opt, vol, N, {} };
   vol.threads = workerCount(opt.threads);
   const PointHoldContext context(setup, opt.hold);
 
-  // Solves the pending corners of one level, in parallel; results land by index. Each corner
-  // starts from its seed corner's posture (the start posture when it has none).
+  // Solves the pending corners of one level, in parallel; results land by index. Every corner
+  // is asked from the strategy's start posture, as fik::holdFatigueAt asks a point: a corner's
+  // answer is the one a cold query of that point gives, whatever the order, the thread count
+  // or the neighbours (a neighbour's posture as the seed led the IK to another posture: up to
+  // 0.43 apart in Fatigue at depth 4).
   auto evaluate = [&](const std::vector<int>& pending, double levelBase, double levelShare) {
     std::atomic<long> queries{ 0 };
     struct Worker
@@ -194,11 +181,8 @@ ReachVolume buildReachVolume(const Model& model,
       },
       [&](Worker& w, std::size_t i) {
         ReachCorner& c = vol.corners[static_cast<size_t>(pending[i])];
-        const int s = b.seedOf[static_cast<size_t>(pending[i])];
-        const Eigen::VectorXd none;
-        const Eigen::VectorXd& seed = s >= 0 ? vol.corners[static_cast<size_t>(s)].posture : none;
         static_cast<PointAnswer&>(c) =
-          reachAndHold(w.solver, w.scratch, context, c.position, seed, opt.query);
+          reachAndHold(w.solver, w.scratch, context, c.position, Eigen::VectorXd(), opt.query);
         if (c.queried)
           queries.fetch_add(1);
       },
@@ -215,15 +199,13 @@ ReachVolume buildReachVolume(const Model& model,
   std::vector<int> pending;
   Voxel root{ { 0, 0, 0 }, 0, {} };
   for (int c = 0; c < 8; ++c)
-    root.corners[static_cast<size_t>(c)] = b.corner(cornerOf(root.o, N, c), pending, -1);
+    root.corners[static_cast<size_t>(c)] = b.corner(cornerOf(root.o, N, c), pending);
   std::vector<Voxel> level = { root };
   for (int d = 0; d <= D; ++d) {
     // Share of the progress: later levels have more corners.
     const double base = (std::pow(8.0, d) - 1.0) / (std::pow(8.0, D + 1) - 1.0);
     const double share = std::pow(8.0, d) * 7.0 / (std::pow(8.0, D + 1) - 1.0);
     evaluate(pending, base, share);
-    for (int c : pending)
-      b.evaluated[static_cast<size_t>(c)] = 1;
     pending.clear();
     std::vector<Voxel> next;
     for (const Voxel& v : level) {
@@ -243,29 +225,14 @@ ReachVolume buildReachVolume(const Model& model,
         vol.leaves.push_back(l);
         continue;
       }
-      // Split: children's new corners are seeded by the nearest reached corner of v.
+      // Split into eight children; their new corners are solved at the next level.
       const int size = N >> (d + 1);
       for (int child = 0; child < 8; ++child) {
         Voxel cv;
         cv.o = cornerOf(v.o, size, child);
         cv.depth = d + 1;
-        for (int c = 0; c < 8; ++c) {
-          const Lattice l = cornerOf(cv.o, size, c);
-          const Eigen::Vector3d p = b.position(l);
-          int seed = -1;
-          double best = 1e300;
-          for (int pc : v.corners) {
-            const ReachCorner& parent = vol.corners[static_cast<size_t>(pc)];
-            if (!parent.reached)
-              continue;
-            const double dist = (parent.position - p).squaredNorm();
-            if (dist < best || (dist == best && pc < seed)) {
-              best = dist;
-              seed = pc;
-            }
-          }
-          cv.corners[static_cast<size_t>(c)] = b.corner(l, pending, seed);
-        }
+        for (int c = 0; c < 8; ++c)
+          cv.corners[static_cast<size_t>(c)] = b.corner(cornerOf(cv.o, size, c), pending);
         next.push_back(cv);
       }
     }

@@ -6,10 +6,11 @@
 // maximum depth (mixed voxels there are the boundary). Down to the minimum depth every voxel is
 // split, so a coarse all-unreachable root cannot end the search. Corners live on the integer
 // lattice of the finest level and each is solved exactly once. Levels are processed one after
-// the other; within a level the corners are solved in parallel, each seeded with the posture of
-// the nearest reached corner of its parent voxel (known before the level starts), so the result
-// is the same for any number of threads. Every reached corner then holds its posture for a
-// given time with a load in the hand (thesis §5.4.2), and the fatigue labels the point.
+// the other; within a level the corners are solved in parallel, each from the strategy's start
+// posture (as holdFatigueAt asks a point), so a corner's answer is the one a cold query of that
+// point gives, the same for any number of threads and any order. Every reached corner then holds
+// its posture for a given time with a load in the hand (thesis §5.4.2), and the fatigue labels the
+// point.
 #pragma once
 
 #include "Reach/ReachHold.h"
