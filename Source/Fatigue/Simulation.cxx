@@ -205,6 +205,26 @@ SimulationResult runScenario(const Model& model,
   return simulate(model, b.problem, b.loadCase, b.start, scenario.options, progress, ik);
 }
 
+Eigen::VectorXd fatigueReductionStep(const Eigen::VectorXd& V,
+                                     double torque,
+                                     double sustainableTorque,
+                                     double maxStep)
+{
+  const double inf = V.cwiseAbs().maxCoeff();
+  if (!(inf > 0) || !(torque > 0))
+    return Eigen::VectorXd::Zero(V.size());
+  // alpha = -maxStep / (tau_s |V|_inf), so that dq_d = alpha tau V; at most maxStep.
+  const double share = sustainableTorque > 0 ? std::min(1.0, torque / sustainableTorque) : 1.0;
+  return (-maxStep * share / inf) * V;
+}
+
+void timeTaskGains(IKProblem& pb, double dt)
+{
+  for (Task& t : pb.tasks)
+    if (t.gain > 0 && t.gain < 1)
+      t.gain = 1.0 - std::pow(1.0 - t.gain, dt / 1.0);
+}
+
 SimulationResult simulate(const Model& model,
                           const IKProblem& base,
                           const LoadCase& loadCase,
@@ -231,6 +251,7 @@ SimulationResult simulate(const Model& model,
   std::vector<char> on(static_cast<size_t>(nh), 0);
   const long steps = stepCount(sc);
   const double vmax = solver.options().maxJointSpeed;
+  const double tolerance = solver.options().constraintTolerance;
   double lastOutput = -1e300, fatigueSum = 0.0;
   long fatigueCount = 0;
 
@@ -259,31 +280,31 @@ SimulationResult simulate(const Model& model,
   JointLoads jl = jointLoads(model, passive, q, loadCase, scratch);
   record(0.0, jl, -1, solver.evaluate(base, q), base, 0);
   Eigen::VectorXd loadGrad, passiveGrad;
-  for (long i = 1; i <= steps; ++i) {
-    const double dt = std::min(sc.dt, sc.duration - (i - 1) * sc.dt);
-    const double t = std::min(sc.duration, i * sc.dt);
-    // 1. Fatigue over the step, at the torques of the current posture.
-    for (int h = 0; h < nh; ++h)
-      advance(states[static_cast<size_t>(h)], jl.targetLoad[h], dt, params[static_cast<size_t>(h)]);
-    // 2. Hysteresis (thesis Fig. 5-2).
-    for (int h = 0; h < nh; ++h) {
-      const double mf = states[static_cast<size_t>(h)].MF;
-      char& o = on[static_cast<size_t>(h)];
-      if (!o && mf > sc.threshold) {
-        o = 1;
-        ++res.activations;
-      } else if (o && mf < sc.recovery) {
-        o = 0;
-      }
-    }
-    // 3. The constraint for the most fatigued half-joint whose constraint is on.
+  // The half-joint whose constraint is in force: the most fatigued of those that are on, kept
+  // until it is released or another one is more fatigued by a tenth of the hysteresis band
+  // (so the choice does not flip at every step between two half-joints whose fatigue stays
+  // level, at a rate set by dt; -1: none).
+  const double margin = 0.1 * (sc.threshold - sc.recovery);
+  auto constrainedHalfJoint = [&](int current) {
     int l = -1;
     for (int h = 0; h < nh; ++h)
       if (on[static_cast<size_t>(h)] &&
           (l < 0 || states[static_cast<size_t>(h)].MF > states[static_cast<size_t>(l)].MF))
         l = h;
+    if (current >= 0 && l >= 0 && on[static_cast<size_t>(current)] &&
+        states[static_cast<size_t>(l)].MF <= states[static_cast<size_t>(current)].MF + margin)
+      l = current;
+    return sc.minimization ? l : -1;
+  };
+  int l = -1;
+  for (long i = 1; i <= steps; ++i) {
+    const double dt = std::min(sc.dt, sc.duration - (i - 1) * sc.dt);
+    const double t = std::min(sc.duration, i * sc.dt);
+    // 1. The constraint for the most fatigued half-joint whose constraint is on (thesis
+    // §5.3.2), from the state at the start of the step.
     IKProblem pb = base;
-    if (sc.minimization && l >= 0) {
+    timeTaskGains(pb, dt);
+    if (l >= 0) {
       const int dof = Model::halfJointDof(l);
       const double sign = Model::halfJointIsPositive(l) ? 1.0 : -1.0;
       torqueGradients(model, passive, q, loadCase, dof, scratch, loadGrad, passiveGrad);
@@ -311,10 +332,18 @@ SimulationResult simulate(const Model& model,
       Eigen::VectorXd Va = Eigen::VectorXd::Zero(model.numDofs());
       for (int k : base.activeDofs)
         Va[k] = V[k];
-      const double inf = Va.cwiseAbs().maxCoeff();
-      if (inf > 1e-12) {
-        const Eigen::VectorXd dqd = -(vmax * dt) * Va / inf; // alpha < 0, speed-limited
-        const Eigen::VectorXd a = -dqd.normalized();
+      const double norm = Va.norm();
+      if (norm > 1e-12) {
+        // Half the speed limit at most: the other half is left to the tasks (the step limit
+        // scales the constraint's motion and the tasks' together).
+        const Eigen::VectorXd dqd =
+          fatigueReductionStep(Va,
+                               jl.halfTorque[l],
+                               sustainableLoad(params[static_cast<size_t>(l)]) * jl.halfStrength[l],
+                               0.5 * vmax * dt);
+        // a = -dq_d / |dq_d| (= V / |V|, also when the torque and so dq_d are zero: then the
+        // constraint only keeps the torque from rising).
+        const Eigen::VectorXd a = Va / norm;
         LinearConstraint c;
         c.name = "fatigue " + model.halfJointName(l);
         c.c = a;
@@ -322,13 +351,41 @@ SimulationResult simulate(const Model& model,
         pb.constraints.push_back(c);
       }
     }
-    // 4. One IK step of dt: the tasks in the null space of the constraint.
+    // 2. One IK step of dt: the tasks in the null space of the constraint. An inequality joins
+    // the working set only when a level's step would cross it by more than a thousandth of
+    // the step the speed limit allows: a level that only corrects its linearization residual
+    // (second order in dt) must not lock a joint limit that the lower levels move away from
+    // (the joint clamp at the limit still holds it). With the solver's 1e-9 the hand's
+    // residual held a shoulder at its limit for a time that grew with dt (arm-hold: 22 s at
+    // dt = 1/32 s, 60 s at dt = 0.5 s) where the continuous motion leaves it at once.
+    solver.options().constraintTolerance = std::max(tolerance, 1e-3 * vmax * dt);
     const Eigen::VectorXd before = q;
     solver.step(pb, q, dt);
     for (int k : base.activeDofs)
       if (model.dofs()[static_cast<size_t>(k)].type == DofType::Revolute)
         res.maxJointSpeed = std::max(res.maxJointSpeed, std::abs(q[k] - before[k]) / dt);
-    jl = jointLoads(model, passive, q, loadCase, scratch);
+    // 3. Fatigue over the step: the posture moves at a constant speed from its start to its
+    // end, so each target load is taken as changing linearly between the two (exact 3CC-r).
+    JointLoads next = jointLoads(model, passive, q, loadCase, scratch);
+    for (int h = 0; h < nh; ++h)
+      advance(states[static_cast<size_t>(h)],
+              jl.targetLoad[h],
+              next.targetLoad[h],
+              dt,
+              params[static_cast<size_t>(h)]);
+    jl = std::move(next);
+    // 4. Hysteresis (thesis Fig. 5-2), at the end of the step.
+    for (int h = 0; h < nh; ++h) {
+      const double mf = states[static_cast<size_t>(h)].MF;
+      char& o = on[static_cast<size_t>(h)];
+      if (!o && mf > sc.threshold) {
+        o = 1;
+        ++res.activations;
+      } else if (o && mf < sc.recovery) {
+        o = 0;
+      }
+    }
+    l = constrainedHalfJoint(l);
     for (int h = 0; h < nh; ++h) {
       res.peakFatigue = std::max(res.peakFatigue, states[static_cast<size_t>(h)].MF);
       if (jl.targetLoad[h] > 0) {
@@ -338,7 +395,7 @@ SimulationResult simulate(const Model& model,
     }
     const SolveReport ev = solver.evaluate(pb, q);
     res.maxTaskError = std::max(res.maxTaskError, maxPositionError(pb, ev));
-    record(t, jl, sc.minimization ? l : -1, ev, pb, i);
+    record(t, jl, l, ev, pb, i);
     if (progress && (i % 16 == 0 || i == steps))
       progress(static_cast<double>(i) / static_cast<double>(steps));
   }

@@ -48,6 +48,22 @@ struct SimulationOptions
 /// Checks the values (finite, in range); throws fik::Error naming the problem.
 void checkSimulationOptions(const SimulationOptions& o);
 
+/// The thesis' fatigue-reduction step (§5.3.2), dq_d = alpha tau V, for a half-joint carrying
+/// `torque` (N·m, >= 0), V the gradient of its active torque (tonus-blended, zero outside the
+/// chain). alpha = -maxStep / (tau_s |V|_inf), tau_s = `sustainableTorque` (the torque the
+/// half-joint can hold indefinitely, sustainableLoad times its strength): the step is
+/// proportional to the torque, along -V, and reaches maxStep (|dq_d|_inf) at tau_s; above it,
+/// it stays at maxStep. Zero when the half-joint carries nothing (or V is zero).
+Eigen::VectorXd fatigueReductionStep(const Eigen::VectorXd& V,
+                                     double torque,
+                                     double sustainableTorque,
+                                     double maxStep);
+
+/// The problem's task gains for an explicit-time step of dt: a strategy's gain g in (0, 1) is
+/// the fraction of the error asked for per second, 1 - (1 - g)^(dt / 1 s) per step (gains of 1
+/// ask for the whole error, which the speed limit then bounds).
+void timeTaskGains(IKProblem& pb, double dt);
+
 /// A scenario file (Data/Scenarios/*.json, Documentation/FileFormats.md): what to simulate,
 /// by name (strategy, chain, hand, sites), and the run's options.
 struct Scenario

@@ -97,19 +97,23 @@ Eigen::Matrix2d expm2(const Eigen::Matrix2d& A, double t)
   return std::exp(s * t) * (c * Eigen::Matrix2d::Identity() + k * B);
 }
 
-/// Exact solution over h in one regime. Unknowns x = (MA, MF); MR = 1 - MA - MF.
+/// Exact solution over h in one regime, the target load going linearly from TL at the start
+/// at `rate` per second. Unknowns x = (MA, MF); MR = 1 - MA - MF. With x' = A x + b0 + b1 t,
+/// x(t) = p0 + p1 t + exp(A t) (x0 - p0), p1 = -A^-1 b1, p0 = A^-1 (p1 - b0).
 FatigueState exactStep(const FatigueState& s,
                        double TL,
+                       double rate,
                        double h,
                        Regime g,
                        const FatigueParameters& p)
 {
   Eigen::Matrix2d A;
-  Eigen::Vector2d b;
+  Eigen::Vector2d b, b1 = Eigen::Vector2d::Zero();
   switch (g) {
     case Regime::Develop: // C = LD (TL - MA), R_eff = R
       A << -p.LD - p.F, 0.0, p.F, -p.R;
       b << p.LD * TL, 0.0;
+      b1 << p.LD * rate, 0.0;
       break;
     case Regime::Saturated: // C = LD MR = LD (1 - MA - MF)
       A << -p.LD - p.F, -p.LD, p.F, -p.R;
@@ -118,11 +122,20 @@ FatigueState exactStep(const FatigueState& s,
     case Regime::Rest: // C = LR (TL - MA), R_eff = r R
       A << -p.LR - p.F, 0.0, p.F, -p.r * p.R;
       b << p.LR * TL, 0.0;
+      b1 << p.LR * rate, 0.0;
       break;
   }
   const Eigen::Vector2d x0(s.MA, s.MF);
-  const Eigen::Vector2d xs = -A.partialPivLu().solve(b); // fixed point (A is invertible)
-  const Eigen::Vector2d x = xs + expm2(A, h) * (x0 - xs);
+  const auto lu = A.partialPivLu(); // A is invertible
+  Eigen::Vector2d x;
+  if (b1.isZero()) {
+    const Eigen::Vector2d xs = -lu.solve(b); // fixed point
+    x = xs + expm2(A, h) * (x0 - xs);
+  } else {
+    const Eigen::Vector2d p1 = -lu.solve(b1);
+    const Eigen::Vector2d p0 = lu.solve(p1 - b);
+    x = p0 + p1 * h + expm2(A, h) * (x0 - p0);
+  }
   FatigueState out;
   out.MA = std::min(std::max(x[0], 0.0), 1.0);
   out.MF = std::min(std::max(x[1], 0.0), 1.0 - out.MA);
@@ -130,19 +143,21 @@ FatigueState exactStep(const FatigueState& s,
   return out;
 }
 
-/// Advances over h, splitting it where the regime changes (bisection to `resolution`).
+/// Advances over h, splitting it where the regime changes (bisection to `resolution`); the
+/// target load starts at TL and changes at `rate` per second.
 void advanceSplit(FatigueState& s,
                   double TL,
+                  double rate,
                   double h,
                   const FatigueParameters& p,
                   double resolution,
                   int depth)
 {
   const Regime g = regimeOf(s, TL);
-  const FatigueState end = exactStep(s, TL, h, g, p);
+  const FatigueState end = exactStep(s, TL, rate, h, g, p);
   // Accept when the regime still holds at the end (the boundary functions are monotone
   // along these trajectories), or when the interval is already at the resolution.
-  if (regimeOf(end, TL) == g || h <= resolution || depth > 60) {
+  if (regimeOf(end, TL + rate * h) == g || h <= resolution || depth > 60) {
     s = end;
     return;
   }
@@ -150,35 +165,50 @@ void advanceSplit(FatigueState& s,
   double lo = 0.0, hi = h;
   while (hi - lo > resolution) {
     const double mid = 0.5 * (lo + hi);
-    if (regimeOf(exactStep(s, TL, mid, g, p), TL) == g)
+    if (regimeOf(exactStep(s, TL, rate, mid, g, p), TL + rate * mid) == g)
       lo = mid;
     else
       hi = mid;
   }
-  s = exactStep(s, TL, hi, g, p);
+  s = exactStep(s, TL, rate, hi, g, p);
   if (h - hi > 0)
-    advanceSplit(s, TL, h - hi, p, resolution, depth + 1);
+    advanceSplit(s, TL + rate * hi, rate, h - hi, p, resolution, depth + 1);
 }
 
 } // namespace
 
 void advance(FatigueState& s, double TL, double dt, const FatigueParameters& p)
 {
+  advance(s, TL, TL, dt, p);
+}
+
+void advance(FatigueState& s, double TL0, double TL1, double dt, const FatigueParameters& p)
+{
   if (!(dt >= 0) || !std::isfinite(dt))
     throw Error("fatigue time step must be finite and >= 0");
   // +inf is allowed: a load on a half-joint of zero strength (the pool is simply saturated).
-  if (!(TL >= 0))
+  if (!(TL0 >= 0) || !(TL1 >= 0))
     throw Error("target load must be >= 0");
+  // A changing load that is not finite at one end is held at its start (a ramp needs both).
+  const bool ramp = TL0 != TL1 && std::isfinite(TL0) && std::isfinite(TL1) && dt > 0;
+  const double rate = ramp ? (TL1 - TL0) / dt : 0.0;
   // The boundary search resolution: 1 ms, the dt-independence the model promises.
-  // Long steps are taken in pieces of at most 60 s so that a regime visited only briefly
-  // inside one piece (the boundary functions are monotone within a regime, not across
-  // regimes) is not stepped over.
-  double left = dt;
+  // Long steps are taken in pieces of at most 60 s (0.25 s while the load changes) so that a
+  // regime visited only briefly inside one piece (the boundary functions are monotone within
+  // a regime, not across regimes) is not stepped over.
+  const double piece = ramp ? 0.25 : 60.0;
+  double left = dt, TL = TL0;
   while (left > 0) {
-    const double h = std::min(left, 60.0);
-    advanceSplit(s, TL, h, p, 1e-3, 0);
+    const double h = std::min(left, piece);
+    advanceSplit(s, TL, rate, h, p, 1e-3, 0);
     left -= h;
+    TL = left > 0 ? TL + rate * h : TL1;
   }
+}
+
+double sustainableLoad(const FatigueParameters& p)
+{
+  return 1.0 / (1.0 + p.F * p.LD / (p.R * (p.LD + p.F)));
 }
 
 double enduranceTime(double TL, const FatigueParameters& p, double horizon)

@@ -12,9 +12,10 @@
 //   R_eff = r R while resting (MA >= TL), else R.
 //
 // Within each of the three regimes the system is linear with constant input (for a constant
-// TL), so it is integrated exactly (closed-form 2x2 matrix exponential); the regime boundaries
-// are located by bisection. The result does not depend on the caller's time step (up to the
-// 1 ms resolution of the boundaries) and the states stay in [0, 1] with sum 1.
+// TL; affine in time for a TL ramp), so it is integrated exactly (closed-form 2x2 matrix
+// exponential); the regime boundaries are located by bisection. The result does not depend on the
+// caller's time step (up to the 1 ms resolution of the boundaries) and the states stay in [0, 1]
+// with sum 1.
 #pragma once
 
 #include <string>
@@ -55,6 +56,16 @@ struct FatigueState
 /// Advances the state by dt seconds at a constant target load TL (>= 0; values above 1 are
 /// allowed: the pool cannot deliver them and recruits everything that rests).
 void advance(FatigueState& s, double TL, double dt, const FatigueParameters& p);
+
+/// Advances the state by dt seconds while the target load changes linearly from TL0 to TL1
+/// (the load along a posture moving at a constant speed over a step): exact within each regime
+/// (the input is affine in time), the regime boundaries located as for a constant load.
+void advance(FatigueState& s, double TL0, double TL1, double dt, const FatigueParameters& p);
+
+/// The largest target load a half-joint can hold indefinitely: the load whose steady state
+/// (MA = LD TL / (LD + F), MF = F MA / R) keeps the residual capacity at TL, 1 / (1 + F LD /
+/// (R (LD + F))); about 0.085 for the shoulder. enduranceTime is infinite below it.
+double sustainableLoad(const FatigueParameters& p);
 
 /// Endurance time (s) of a sustained contraction at TL in (0, 1] from the rested state: the
 /// time when the residual capacity falls below TL. Returns +infinity when it never does

@@ -62,6 +62,7 @@ TEST_CASE("the constraint switches on at the threshold and off at the recovery l
   sc.options.outputInterval = 0.0; // every step
   const SimulationResult r = runScenario(human(), sc);
   const int nh = human().numHalfJoints();
+  const double margin = 0.1 * (sc.options.threshold - sc.options.recovery) + 1e-12;
   int on = 0, off = 0;
   for (size_t i = 1; i < r.frames.size(); ++i)
     for (int h = 0; h < nh; ++h) {
@@ -83,9 +84,12 @@ TEST_CASE("the constraint switches on at the threshold and off at the recovery l
       } else {
         CHECK(mf <= sc.options.threshold); // off until the threshold
       }
-      // The constraint in force is the most fatigued of those that are on.
-      if (cur.constrained >= 0)
-        CHECK(cur.fatigue[static_cast<size_t>(cur.constrained)].MF >= mf - (is ? 0.0 : 1.0));
+      // The constraint in force is on, and the most fatigued of those that are on up to a
+      // tenth of the hysteresis band (it is kept until another is more fatigued by that).
+      if (cur.constrained >= 0) {
+        CHECK(cur.constraintOn[static_cast<size_t>(cur.constrained)]);
+        CHECK(cur.fatigue[static_cast<size_t>(cur.constrained)].MF >= mf - (is ? margin : 1.0));
+      }
     }
   CHECK(on == r.activations);
   CHECK(on > 0);
