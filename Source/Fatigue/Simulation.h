@@ -1,16 +1,20 @@
 // FatigueIK: fatigue minimization over explicit time (thesis §5.3.2, Figs. 5-2 and 5-3).
 //
-// Every time step: compute the joint torques of the posture, advance each half-joint's fatigue,
-// update each half-joint's hysteresis state (on when its fatigue MF crosses the threshold, off
-// when it has recovered below the recovery level), and, while some half-joint is on, add the
-// seed's inequality hard constraint for the most fatigued one,
+// Every time step: for the half-joint l whose constraint is in force, add the thesis'
+// inequality hard constraint
 //
-//     dq_d = alpha tau_l V   (alpha < 0, |dq_d|_inf = v_max dt),
-//     a = -dq_d / |dq_d|,     b = a^T (q + dq_d),     a^T q <= b,
+//     dq_d = alpha tau_l V   (alpha < 0: fatigueReductionStep, proportional to the torque),
+//     a = -dq_d / |dq_d| = V / |V|,     b = a^T (q + dq_d),     a^T q <= b,
 //
 // V = tonus * grad(tau_load,l) - (1 - tonus) * grad(tau_passive,l), signed so that it is the
-// gradient of the magnitude of that half-joint's active torque; then take one IK step (speed
-// limited to v_max) with every task solved in the null space of the constraint.
+// gradient of the magnitude of that half-joint's active torque; take one IK step (speed limited
+// to v_max) with every task solved in the null space of the constraint; advance each
+// half-joint's fatigue over the step with its target load ramping from the start posture's to
+// the end posture's (exact 3CC-r); update each half-joint's hysteresis state (on when its
+// fatigue MF crosses the threshold, off when it has recovered below the recovery level). The
+// constraint in force is the most fatigued half-joint that is on, kept until released or until
+// another is more fatigued by a tenth of the hysteresis band. Every part is a rate, so a run
+// converges as dt shrinks (Documentation/Method.md §7).
 #pragma once
 
 #include "Dynamics/Torques.h"
@@ -107,10 +111,10 @@ struct SimulationFrame
   JointLoads loads;
   std::vector<FatigueState> fatigue; ///< per half-joint
   std::vector<char> constraintOn;    ///< per half-joint hysteresis state
-  int constrained = -1;              ///< the half-joint whose constraint is in force
-  double maxTaskError = 0.0;         ///< m, largest position-task residual
-  double supportDrift = 0.0;         ///< m
-  bool comInSupport = true;          ///< CoM over the support polygon (true without a polygon)
+  int constrained = -1;      ///< the half-joint whose constraint is in force from this time on
+  double maxTaskError = 0.0; ///< m, largest position-task residual
+  double supportDrift = 0.0; ///< m
+  bool comInSupport = true;  ///< CoM over the support polygon (true without a polygon)
 };
 
 /// What simulate returns: the recorded frames and the run's summary figures (fatigue, task
@@ -128,9 +132,11 @@ struct SimulationResult
 
 /// Runs fatigue minimization over explicit time: from `q0`, first the tasks of `problem` are
 /// solved without time limits (reaching the load first), then every step of options.dt
-/// advances the fatigue, the hysteresis and one speed-limited IK step. The body rests on
-/// loadCase.supports and holds loadCase.loads. Progress (0..1) goes to `progress` when given.
-/// `ik` sets the solver's options (its maxJointSpeed is options.maxJointSpeedDeg's).
+/// takes one speed-limited IK step, then advances the fatigue and the hysteresis. The body
+/// rests on loadCase.supports and holds loadCase.loads. Progress (0..1) goes to `progress` when
+/// given. `ik` sets the solver's options (its maxJointSpeed is options.maxJointSpeedDeg's; in
+/// the steps its constraintTolerance is at least 1e-3 v_max dt, and the problem's task gains
+/// are per second, timeTaskGains).
 SimulationResult simulate(const Model& model,
                           const IKProblem& problem,
                           const LoadCase& loadCase,
