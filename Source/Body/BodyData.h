@@ -160,8 +160,20 @@ inline constexpr const char* kSrcAnderson =
 
 /// Rest posture: relaxed standing, arms hanging with the elbows slightly flexed (the zero
 /// posture's straight elbow is both a singular configuration and a joint limit, a poor start
-/// for reaching). Every other DOF rests at zero.
+/// for reaching).
 inline constexpr double kRestElbowFlexionDeg = 10.0;
+/// Quiet stance (Documentation/Validation.md, "Quiet stance"): the shank leans forward over the
+/// flat foot, the knee is slightly flexed and the thigh near vertical, the trunk upright
+/// (ankle dorsiflexion = knee flexion - hip flexion keeps the foot flat). Woodhull, Maltrud &
+/// Mello (1985) Eur. J. Appl. Physiol. 54:109 measured the knee 3.8 (SD 2.0) cm and the hip
+/// 6.2 (1.3) cm in front of the ankle, the gravity line 1.4 (1.1) cm in front of the knee; with
+/// these angles the default male has the knee 4.9 cm, the hip 6.0 cm and the centre of mass
+/// 5.8 cm in front of the ankle (4.7-5.8 cm measured: Front. Physiol. 2019, 10:625), so the
+/// plantarflexors carry the stance as postural EMG shows (Okada & Fujiwara 1984). Every other
+/// DOF rests at zero.
+inline constexpr double kRestAnkleDorsiflexionDeg = 6.5;
+inline constexpr double kRestKneeFlexionDeg = 5.0;
+inline constexpr double kRestHipFlexionDeg = -1.5;
 
 /// Female strengths where only male data exist: the Stobbe (1982) female/male ratio.
 inline constexpr double kFemaleStrengthRatio = 0.56;

@@ -267,8 +267,15 @@ Model buildDefaultHuman(const HumanParameters& p)
             s.positiveLimitDeg * kDegToRad,
             half(s.positiveMotion, s.positiveMale, true),
             half(s.negativeMotion, s.negativeMale, false));
-      if (std::string(s.name) == "elbow_flexion")
+      const std::string name = s.name;
+      if (name == "elbow_flexion")
         b.setRest(kRestElbowFlexionDeg * kDegToRad);
+      else if (name == "ankle_dorsiflexion")
+        b.setRest(kRestAnkleDorsiflexionDeg * kDegToRad);
+      else if (name == "knee_flexion")
+        b.setRest(kRestKneeFlexionDeg * kDegToRad);
+      else if (name == "hip_flexion")
+        b.setRest(kRestHipFlexionDeg * kDegToRad);
     }
   };
 

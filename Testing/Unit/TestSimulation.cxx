@@ -40,7 +40,27 @@ TEST_CASE("fatigue minimization lowers the peak fatigue while the tasks stay met
     const SimulationResult without = runScenario(human(), sc);
     CAPTURE(name, with.peakFatigue, without.peakFatigue, with.maxTaskError);
     CHECK(with.initialReached);
-    CHECK(with.peakFatigue < without.peakFatigue - 0.1);
+    // Standing on both legs (lifting, contrapposto), quiet stance loads every leg half-joint
+    // at 5-9 % (Validation: quiet stance), so the minimization can only move the load between
+    // half-joints loaded alike: it lowers the peak, by less than the arm's 0.1. (Before the
+    // quiet-stance posture the knee extensors carried 19 % and unloading them gave 0.1 and more.)
+    if (std::string(name) == "arm-hold")
+      CHECK(with.peakFatigue < without.peakFatigue - 0.1);
+    else
+      CHECK(with.peakFatigue < without.peakFatigue);
+    if (std::string(name) == "contrapposto") {
+      // The thesis' contrapposto: the posture shifts so that one leg's plantarflexors, which
+      // carry quiet stance, are unloaded to under half their start.
+      const Model& m = human();
+      double least = 1.0, start = 0.0;
+      for (const char* ankle : { "l_ankle_dorsiflexion", "r_ankle_dorsiflexion" }) {
+        const int h = Model::halfJointOf(m.dofIndex(ankle), false);
+        least = std::min(least, with.frames.back().loads.targetLoad[h]);
+        start = std::max(start, with.frames.front().loads.targetLoad[h]);
+      }
+      CAPTURE(least, start);
+      CHECK(least < 0.5 * start);
+    }
     CHECK(with.activations > 0);
     CHECK(with.maxTaskError < 0.01); // the hands stay on the load (1 cm)
     for (const SimulationFrame& f : with.frames) {
