@@ -517,3 +517,56 @@ void activeTorqueGradient(const Model& model,
 }
 
 } // namespace fik
+
+namespace fik {
+
+double effortGradient(const Model& model,
+                      const PassiveTorques& passive,
+                      const Eigen::VectorXd& q,
+                      const LoadCase& loadCase,
+                      Data& d,
+                      Eigen::VectorXd& grad,
+                      JointLoads* loadsOut)
+{
+  const int n = model.numDofs();
+  const JointLoads jl = jointLoads(model, passive, q, loadCase, d);
+  // dE/d active_k for each DOF (the loaded half-joint of k), and the strength terms.
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  grad.setZero(n);
+  double E = 0.0;
+  for (int h = 0; h < model.numHalfJoints(); ++h) {
+    const double tl = jl.targetLoad[h];
+    if (!(tl > 0) || !std::isfinite(tl))
+      continue;
+    E += tl * tl;
+    const int k = Model::halfJointDof(h);
+    const double s = jl.halfStrength[h];
+    const double sign = Model::halfJointIsPositive(h) ? 1.0 : -1.0;
+    w[k] += 2.0 * tl * sign / s;
+    const Strength& st = model.halfJoint(h).strength;
+    const double dq = 1e-4;
+    const double ds = (st.at(q[k] + dq) - st.at(q[k] - dq)) / (2 * dq);
+    grad[k] += -2.0 * tl * tl * ds / s;
+  }
+  forwardKinematics(model, d, q);
+  const std::vector<ExternalLoad> all =
+    loadCase.supports.empty()
+      ? loadCase.loads
+      : rootAtSupports(model, d, q, loadCase.supports, loadCase.loads, nullptr);
+  Eigen::VectorXd g;
+  for (int k = 0; k < n; ++k) {
+    if (w[k] == 0.0)
+      continue;
+    loadTorqueGradient(model, d, all, k, g);
+    grad += w[k] * g;
+  }
+  Eigen::MatrixXd G;
+  passive.gradient(q, G);
+  grad -= G.transpose() * w;
+  forwardKinematics(model, d, q); // leave d at the floating posture
+  if (loadsOut)
+    *loadsOut = jl;
+  return E;
+}
+
+} // namespace fik

@@ -160,6 +160,19 @@ void torqueGradients(const Model& model,
                      Eigen::VectorXd& loadGrad,
                      Eigen::VectorXd& passiveGrad);
 
+/// The effort of a held posture, E = sum over the half-joints of their squared target loads,
+/// and its gradient with respect to every DOF (numDofs): the active torques' analytic
+/// gradients (the support split held, as in activeTorqueGradient) and the strengths' change
+/// with the angle. Squares weigh the most loaded half-joints most: lowering E first unloads
+/// the one that limits the endurance. Returns E; `loads` gets the posture's joint loads.
+double effortGradient(const Model& model,
+                      const PassiveTorques& passive,
+                      const Eigen::VectorXd& q,
+                      const LoadCase& loadCase,
+                      Data& scratch,
+                      Eigen::VectorXd& grad,
+                      JointLoads* loads = nullptr);
+
 /// Weight shares of the supports from the CoM's ground projection (lever rule along the line
 /// through the supports' origins for two; 1 for one).
 std::vector<double> supportShares(const Model& model,

@@ -17,6 +17,8 @@ const char* toString(PointStatus s)
       return "inside the body";
     case PointStatus::BelowFloor:
       return "below the floor";
+    case PointStatus::ReachedOverloaded:
+      return "reached, overloaded";
   }
   return "?";
 }
@@ -52,6 +54,86 @@ SimulationOptions adaptiveRun(const HoldOptions& h)
   o.tonus = h.tonus;
   o.outputInterval = o.duration;
   return o;
+}
+
+double maxOf(const Eigen::VectorXd& v)
+{
+  return v.size() ? v.maxCoeff() : 0.0;
+}
+
+/// The effort task (Documentation/Method.md, "Effort-aware reach"): from the reached posture,
+/// IK steps whose lowest level holds, next to the rest posture, a posture task asking for
+/// -kEffortGain * grad E over the chain's DOFs (E = sum of squared target loads,
+/// effortGradient); the higher levels (hand, gaze, balance) and the hard constraints keep
+/// their priority. The steps stop when E no longer falls by 0.5 %. The new posture is kept
+/// only if the query still counts it as reached and its largest target load is lower.
+constexpr double kEffortGain = 0.05;    ///< rad per unit of |grad E| (E dimensionless)
+constexpr double kEffortMaxStep = 0.05; ///< rad, clamp of one effort step
+
+void lowerEffort(IKSolver& solver,
+                 Data& scratch,
+                 const PointHoldContext& ctx,
+                 const Eigen::Vector3d& goal,
+                 const PointQueryOptions& query,
+                 double handTolerance,
+                 ReachResult& r,
+                 PointAnswer& a)
+{
+  const ReachSetup& setup = ctx.setup();
+  const Model& model = setup.model();
+  IKProblem p = setup.problem(goal);
+  int lowest = 1;
+  for (Task& t : p.tasks) {
+    if (!query.gazeRequired && t.type == TaskType::LookAt)
+      t.optional = true;
+    if (handTolerance > 0 && t.type == TaskType::Position && t.target == goal)
+      t.tolerance = handTolerance;
+    lowest = std::max(lowest, t.level);
+  }
+  Task effort;
+  effort.type = TaskType::Posture;
+  effort.name = "effort";
+  effort.level = lowest;
+  effort.gain = 1.0;
+  effort.maxStep = kEffortMaxStep;
+  effort.optional = true;
+  effort.dofs = p.activeDofs;
+  effort.reference.assign(p.activeDofs.size(), 0.0);
+  p.tasks.push_back(effort);
+  Task& e = p.tasks.back();
+
+  Eigen::VectorXd q = r.posture, grad;
+  JointLoads jl;
+  double E = effortGradient(model, ctx.passive(), q, ctx.loadCase(), scratch, grad, &jl);
+  const double before = maxOf(jl.targetLoad);
+  a.maxTargetLoadBefore = a.maxTargetLoad = before;
+  if (!(E > 0))
+    return;
+  for (int i = 0; i < ctx.hold().effortIterations; ++i) {
+    for (size_t j = 0; j < p.activeDofs.size(); ++j) {
+      const int k = p.activeDofs[j];
+      e.reference[j] = q[k] - kEffortGain * grad[k];
+    }
+    solver.step(p, q, solver.options().dt);
+    const double next = effortGradient(model, ctx.passive(), q, ctx.loadCase(), scratch, grad);
+    const bool slow = next > (1.0 - 5e-3) * E;
+    E = next;
+    if (slow)
+      break;
+  }
+  // The query's own verdict on the new posture (a solve from it: nothing to do when the hand
+  // is still there).
+  ReachResult again =
+    reach(solver, setup, goal, q, query.tolerance, query.gazeRequired, handTolerance);
+  if (!again.reached)
+    return;
+  const double after =
+    maxOf(jointLoads(model, ctx.passive(), again.posture, ctx.loadCase(), scratch).targetLoad);
+  if (!(after < before))
+    return;
+  again.solve.iterations += r.solve.iterations;
+  r = std::move(again);
+  a.maxTargetLoad = after;
 }
 
 void annotate(PointAnswer& a,
@@ -115,6 +197,8 @@ PointAnswer reachAndHold(IKSolver& solver,
     else
       r.solve.iterations = again.solve.iterations;
   }
+  if (r.reached && ctx.hold().hold > 0 && ctx.hold().effortAware)
+    lowerEffort(solver, scratch, ctx, goal, query, handTolerance, r, a);
   a.queried = true;
   a.reached = r.reached;
   a.status = r.reached              ? PointStatus::Reached
@@ -124,8 +208,12 @@ PointAnswer reachAndHold(IKSolver& solver,
   a.positionError = r.positionError;
   a.iterations = r.solve.iterations;
   a.posture = std::move(r.posture);
-  if (a.reached && ctx.hold().hold > 0)
+  if (a.reached && ctx.hold().hold > 0) {
     annotate(a, ctx, goal, scratch);
+    // The weakest half-joint gives out before the hold ends: reached, but overloaded.
+    if (a.endurance < ctx.hold().hold)
+      a.status = PointStatus::ReachedOverloaded;
+  }
   return a;
 }
 

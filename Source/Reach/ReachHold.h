@@ -19,7 +19,10 @@ enum class PointStatus : int
   NotReached = 0, ///< the grip did not come within the tolerance
   Reached = 1,    ///< reached, and the hold annotated it (when a hold was asked)
   InsideBody = 2, ///< the goal lies inside the body at the closest posture: not reached
-  BelowFloor = 3  ///< below the floor (y < 0): not reached, no IK asked
+  BelowFloor = 3, ///< below the floor (y < 0): not reached, no IK asked
+  /// reached, but the held posture's weakest half-joint gives out before the hold ends (its
+  /// endurance is shorter than the hold time): reachable, not sustainable (Reachable stays 1)
+  ReachedOverloaded = 4
 };
 const char* toString(PointStatus s);
 
@@ -31,6 +34,12 @@ struct HoldOptions
   double hold = 60.0;        ///< s of holding the posture (0: no annotation)
   bool adaptiveHold = false; ///< let the posture adapt during the hold (fatigue minimization)
   double tonus = 0.5;        ///< for the adaptive hold
+  /// Choose the reached posture with the load in mind (Documentation/Method.md, "Effort-aware
+  /// reach"): after the reach, a lowest-priority effort task (a gradient step on the sum of
+  /// the squared target loads, at the level of the rest posture) moves the redundant DOFs
+  /// while the hand stays on the goal; the lighter posture is kept if it is still reached.
+  bool effortAware = true;
+  int effortIterations = 24; ///< effort steps at most (each one IK step)
 };
 
 /// How a point's reach query is asked: the reach tolerance, the convergence rules and the
@@ -64,6 +73,10 @@ struct PointAnswer
   bool queried = false;   ///< false: decided without IK (below the floor)
   int iterations = 0;     ///< IK iterations its query took (all attempts)
   int insideSegment = -1; ///< the segment holding the goal (PointStatus::InsideBody)
+  /// Largest target load of the reached posture before and after the effort task (NaN when
+  /// it did not run); maxTargetLoad <= maxTargetLoadBefore.
+  double maxTargetLoadBefore = std::numeric_limits<double>::quiet_NaN();
+  double maxTargetLoad = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What the queries of one setup share (built once, read by every worker): the passive
