@@ -1,4 +1,5 @@
 add_subdirectory(Unit)
+add_subdirectory(Validation)
 add_subdirectory(Fuzz)
 if(FATIGUEIK_BUILD_VTK)
   add_subdirectory(Rendering)
