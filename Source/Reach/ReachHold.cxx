@@ -62,14 +62,11 @@ double maxOf(const Eigen::VectorXd& v)
 }
 
 /// The effort task (Documentation/Method.md, "Effort-aware reach"): from the reached posture,
-/// IK steps whose lowest level holds, next to the rest posture, a posture task asking for
-/// -kEffortGain * grad E over the chain's DOFs (E = sum of squared target loads,
+/// a few IK steps whose lowest level is one posture task over the chain asking for the rest
+/// posture's usual pull plus -effortGain * grad E (E = sum of squared target loads,
 /// effortGradient); the higher levels (hand, gaze, balance) and the hard constraints keep
-/// their priority. The steps stop when E no longer falls by 0.5 %. The new posture is kept
-/// only if the query still counts it as reached and its largest target load is lower.
-constexpr double kEffortGain = 0.05;    ///< rad per unit of |grad E| (E dimensionless)
-constexpr double kEffortMaxStep = 0.05; ///< rad, clamp of one effort step
-
+/// their priority. The steps stop when E falls by less than 0.5 % in one. The new posture is
+/// kept only if the query still counts it as reached and its largest target load is lower.
 void lowerEffort(IKSolver& solver,
                  Data& scratch,
                  const PointHoldContext& ctx,
@@ -90,12 +87,26 @@ void lowerEffort(IKSolver& solver,
       t.tolerance = handTolerance;
     lowest = std::max(lowest, t.level);
   }
+  // The rest posture's pull joins the effort task's request (one posture task over the chain
+  // at the lowest level instead of two: the same least-squares target, half the rows).
+  bool hasRest = false;
+  Task rest;
+  std::vector<Task> kept;
+  for (const Task& t : p.tasks) {
+    if (!hasRest && t.type == TaskType::Posture && t.level == lowest && t.dofs == p.activeDofs) {
+      rest = t;
+      hasRest = true;
+    } else {
+      kept.push_back(t);
+    }
+  }
+  p.tasks = kept;
   Task effort;
   effort.type = TaskType::Posture;
   effort.name = "effort";
   effort.level = lowest;
   effort.gain = 1.0;
-  effort.maxStep = kEffortMaxStep;
+  effort.maxStep = ctx.hold().effortMaxStep;
   effort.optional = true;
   effort.dofs = p.activeDofs;
   effort.reference.assign(p.activeDofs.size(), 0.0);
@@ -107,12 +118,15 @@ void lowerEffort(IKSolver& solver,
   double E = effortGradient(model, ctx.passive(), q, ctx.loadCase(), scratch, grad, &jl);
   const double before = maxOf(jl.targetLoad);
   a.maxTargetLoadBefore = a.maxTargetLoad = before;
-  if (!(E > 0))
+  if (!(E > 0) || !(before >= ctx.hold().effortThreshold))
     return;
   for (int i = 0; i < ctx.hold().effortIterations; ++i) {
     for (size_t j = 0; j < p.activeDofs.size(); ++j) {
       const int k = p.activeDofs[j];
-      e.reference[j] = q[k] - kEffortGain * grad[k];
+      const double pull =
+        hasRest ? std::clamp(rest.gain * (rest.reference[j] - q[k]), -rest.maxStep, rest.maxStep)
+                : 0.0;
+      e.reference[j] = q[k] + pull - ctx.hold().effortGain * grad[k];
     }
     solver.step(p, q, solver.options().dt);
     const double next = effortGradient(model, ctx.passive(), q, ctx.loadCase(), scratch, grad);
