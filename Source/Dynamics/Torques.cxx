@@ -533,12 +533,17 @@ double effortGradient(const Model& model,
   // dE/d active_k for each DOF (the loaded half-joint of k), and the strength terms.
   Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
   grad.setZero(n);
-  double E = 0.0;
+  double E = 0.0, top = 0.0;
+  for (int h = 0; h < model.numHalfJoints(); ++h)
+    if (std::isfinite(jl.targetLoad[h]))
+      top = std::max(top, jl.targetLoad[h]);
   for (int h = 0; h < model.numHalfJoints(); ++h) {
     const double tl = jl.targetLoad[h];
     if (!(tl > 0) || !std::isfinite(tl))
       continue;
     E += tl * tl;
+    if (tl < kEffortGradientFloor * top)
+      continue; // weighted by 2 TL, it adds little to the gradient, and each row costs O(n)
     const int k = Model::halfJointDof(h);
     const double s = jl.halfStrength[h];
     const double sign = Model::halfJointIsPositive(h) ? 1.0 : -1.0;

@@ -164,7 +164,10 @@ void torqueGradients(const Model& model,
 /// and its gradient with respect to every DOF (numDofs): the active torques' analytic
 /// gradients (the support split held, as in activeTorqueGradient) and the strengths' change
 /// with the angle. Squares weigh the most loaded half-joints most: lowering E first unloads
-/// the one that limits the endurance. Returns E; `loads` gets the posture's joint loads.
+/// the one that limits the endurance. The gradient leaves out the half-joints loaded less than
+/// kEffortGradientFloor times the most loaded one (their rows, weighted by 2 TL, add little and
+/// each costs O(n)); E counts every half-joint. Returns E; `loads` gets the joint loads.
+inline constexpr double kEffortGradientFloor = 0.25;
 double effortGradient(const Model& model,
                       const PassiveTorques& passive,
                       const Eigen::VectorXd& q,

@@ -245,6 +245,8 @@ double normalizedDistance(const Capsule& c, const Eigen::Vector3d& p)
 double frustumVolume(const Capsule& c)
 {
   const double L = (c.b - c.a).norm();
+  if (L < 1e-9) // an ellipsoid (the head)
+    return 4.0 / 3.0 * M_PI * c.ua * c.wa * c.cap;
   return M_PI * L * (c.ua * c.wa + 0.5 * (c.ua * c.wb + c.ub * c.wa) + c.ub * c.wb) / 3.0;
 }
 

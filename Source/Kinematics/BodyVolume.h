@@ -45,7 +45,8 @@ double distanceToSegment(const Eigen::Vector3d& p,
 /// The normalized distance of p from a volume's axis: below 1 inside, 1 on the surface.
 double normalizedDistance(const Capsule& c, const Eigen::Vector3d& p);
 
-/// Volume (m^3) of a volume's frustum, the rounded ends left out (they overlap the neighbours).
+/// Volume (m^3) of a volume's frustum, the rounded ends left out (they overlap the neighbours);
+/// of the ellipsoid for a volume with a = b (the head).
 double frustumVolume(const Capsule& c);
 
 /// The first segment (index) whose volume contains p, or -1; segments in `ignore` are skipped.

@@ -39,7 +39,7 @@ struct HoldOptions
   /// the squared target loads, at the level of the rest posture) moves the redundant DOFs
   /// while the hand stays on the goal; the lighter posture is kept if it is still reached.
   bool effortAware = true;
-  int effortIterations = 8;    ///< effort steps at most (each one IK step)
+  int effortIterations = 4;    ///< effort steps at most (each one IK step)
   double effortGain = 0.2;     ///< rad asked per unit of |grad E| (E is dimensionless)
   double effortMaxStep = 0.15; ///< rad, clamp of one effort step (over the chain)
   /// No effort steps when the reached posture's largest target load is below this: a light

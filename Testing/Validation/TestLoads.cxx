@@ -240,7 +240,9 @@ TEST_CASE("the body volume is close to the body's surface", "[validation][body]"
 
 // The sizes lie within the ANSUR II 5th-95th percentile range of the body's sex (Gordon et al.
 // 2014, public data; Documentation/Validation.md), and the volumes add up to about the body's
-// mass at the density of the body (1.0-1.1 kg/L).
+// mass at the density of the body (about 1.0-1.1 kg/L, e.g. Winter 2009 Table 4.1 segment
+// densities): with the rounded ends (knees, elbows, shoulders, buttocks) left out, the sum may
+// fall short by up to 15 %, so the implied density lies in 950-1250 kg/m^3.
 TEST_CASE("the body volume's sizes are within the anthropometric scatter", "[validation][body]")
 {
   struct Range
@@ -308,7 +310,7 @@ TEST_CASE("the body volume's sizes are within the anthropometric scatter", "[val
       volume += frustumVolume(c);
     const double implied = m.totalMass() / volume; // kg/m^3
     CAPTURE(volume, implied);
-    CHECK(implied > 850.0);
-    CHECK(implied < 1300.0);
+    CHECK(implied > 950.0);
+    CHECK(implied < 1250.0);
   }
 }
