@@ -94,8 +94,8 @@ TEST_CASE("quiet stance is carried by the plantarflexors at a few percent", "[va
 // A light object held near the body (1 kg, upper arm hanging, elbow at 90 degrees, hand in
 // front of the waist) is not tiring: every half-joint stays below 15 % of its strength, the
 // level under which static contractions are held for long (Rohmert 1960; the joint-specific
-// power models of Frey-Law & Avin 2010, J. Ergonomics / Ergonomics 53:109, give the shoulder
-// about 12 minutes at 12 %), the weakest half-joint's endurance is over ten times the minute's
+// power models of Frey-Law & Avin 2010, Ergonomics 53:109, give the shoulder
+// about 11 minutes at 12 %), the weakest half-joint's endurance is over ten times the minute's
 // hold, and the minute fatigues it less than a 15 % contraction of the same group would.
 TEST_CASE("holding 1 kg near the body for a minute is not tiring", "[validation][loads]")
 {
