@@ -140,10 +140,14 @@ Local anthropometric(const Model& model, int segment, const Anthropometry& A, do
   } else if (endsWith(n, "_foot")) {
     // The model's own foot (heel to toe, on the floor): from the heel at 0.4 of the ankle
     // height, as thick, to the toes at 0.2; as wide as the model's foot.
-    const Eigen::Vector3d heel =
-      model.sites()[static_cast<size_t>(model.siteIndex(n.substr(0, 2) + "heel"))].position;
-    const Eigen::Vector3d toe =
-      model.sites()[static_cast<size_t>(model.siteIndex(n.substr(0, 2) + "toe"))].position;
+    const int heelSite = model.findSite(n.substr(0, n.size() - 4) + "heel");
+    const int toeSite = model.findSite(n.substr(0, n.size() - 4) + "toe");
+    if (heelSite < 0 || toeSite < 0 ||
+        model.sites()[static_cast<size_t>(heelSite)].segment != segment ||
+        model.sites()[static_cast<size_t>(toeSite)].segment != segment)
+      return equalVolume(model, segment);
+    const Eigen::Vector3d heel = model.sites()[static_cast<size_t>(heelSite)].position;
+    const Eigen::Vector3d toe = model.sites()[static_cast<size_t>(toeSite)].position;
     const double h = -heel.y(), length = (toe - heel).norm();
     double width = 0.0;
     for (const Site& site : model.sites())

@@ -249,8 +249,9 @@ TEST_CASE("the body's own volume is not reachable", "[reach][body]")
   const Model& m = human();
   Data d(m);
   forwardKinematics(m, d, m.restPosture());
-  // Equal-volume capsules: a trunk about as thick as a person's (chest depth 0.2-0.25 m), a
-  // forearm a few centimetres.
+  // The segment volumes (ANSUR II sizes, Kinematics/BodyVolume.h; the equal-volume capsules
+  // before them passed these bounds too): a trunk about as thick as a person's (chest depth
+  // 0.2-0.25 m), a forearm a few centimetres.
   const int thorax = m.segmentIndex("thorax"), forearm = m.segmentIndex("r_forearm");
   CHECK(capsuleRadius(m, thorax) > 0.08);
   CHECK(capsuleRadius(m, thorax) < 0.16);
