@@ -8,6 +8,8 @@
 #include "Dynamics/Torques.h"
 #include "Fatigue/Hold.h"
 #include "IK/Strategy.h"
+#include "Kinematics/Kinematics.h"
+#include "Reach/ReachHold.h"
 #include "Render/Render.h"
 
 #include "FatigueIKConvert.h"
@@ -75,14 +77,19 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
   const fik::Model m = body.load(vm);
   const fik::Strategy st = how.loadStrategy();
   const fik::ReachSetup setup(m, st, how.chain, how.parsedHand());
-  fik::IKSolver solver(m);
-  const fik::ReachResult r = fik::reach(solver, setup, goal);
-  const std::vector<fik::ExternalLoad> loads = { fik::massAtSite(
-    m, m.sites()[static_cast<size_t>(setup.gripSite())].name, loadKg) };
-  const fik::PassiveTorques passive(m);
+  // The posture is the one a reach map holds at this point (fik::reachAndHold with a map's
+  // query options: the same reach, the same effort-aware choice), so a map and hold agree.
+  fik::HoldOptions holdOptions;
+  holdOptions.load = loadKg;
+  holdOptions.hold = duration;
+  const fik::PointHoldContext context(setup, holdOptions);
+  const fik::PointQueryOptions query;
+  fik::IKSolver solver(m, query.ik);
   fik::Data scratch(m);
+  const fik::PointAnswer r =
+    fik::reachAndHold(solver, scratch, context, goal, Eigen::VectorXd(), query);
   const fik::HoldResult hr = fik::holdPosture(
-    m, passive, r.posture, { setup.contactSegments(), loads }, duration, sample, scratch);
+    m, context.passive(), r.posture, context.loadCase(), duration, sample, scratch);
   const int nh = m.numHalfJoints();
 
   // Half-joints ranked by their fatigue at the end (then by target load).
@@ -136,7 +143,9 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
   }
   if (!output.empty()) {
     vtkNew<vtkPolyData> poly;
-    fik::vtk::PosturePolyData(m, solver.data(), poly);
+    fik::Data posed(m);
+    fik::forwardKinematics(m, posed, r.posture);
+    fik::vtk::PosturePolyData(m, posed, poly);
     fik::render::writeXML(poly, output);
   }
 
@@ -158,6 +167,7 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
       if (hr.loads.targetLoad[h] > 0)
         halves.push_back(halfJson(h));
     json j{ { "reached", r.reached },
+            { "status", fik::toString(r.status) },
             { "position_error_m", r.positionError },
             { "duration_s", duration },
             { "load_kg", loadKg },
@@ -178,9 +188,9 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << (r.reached ? "reached" : "NOT reached (holding the closest posture)") << ", "
-            << fixed(loadKg, 1) << " kg held for " << fixed(duration, 1) << " s (" << st.name
-            << " / " << how.chain << ")\n";
+  std::cout << (r.reached ? fik::toString(r.status) : "NOT reached (holding the closest posture)")
+            << ", " << fixed(loadKg, 1) << " kg held for " << fixed(duration, 1) << " s ("
+            << st.name << " / " << how.chain << ")\n";
   if (hr.overload)
     std::cout << "  OVERLOAD: some half-joint needs more than its strength (target load > 1)\n";
   std::cout
