@@ -3,6 +3,7 @@
 #include "Body/ModelIO.h"
 #include "Common/Files.h"
 
+#include <map>
 #include <unistd.h>
 
 #include <cmath>
@@ -245,6 +246,29 @@ void ProgressBar::finish()
 {
   if (tty_ && last_ < 1.0)
     (*this)(1.0);
+}
+
+void addViewOption(po::options_description& d, std::string& view)
+{
+  d.add_options()(
+    "view",
+    po::value(&view)->value_name("front|right|left|back|oblique|DEG")->default_value(view),
+    "the picture's camera: a named view, or an azimuth in degrees from the front");
+}
+
+double viewAzimuth(const std::string& view)
+{
+  static const std::map<std::string, double> named = {
+    { "front", 0.0 }, { "right", 90.0 }, { "back", 180.0 }, { "left", -90.0 }, { "oblique", 35.0 }
+  };
+  const auto it = named.find(view);
+  if (it != named.end())
+    return it->second;
+  double deg;
+  if (!parseNumbers(view, 1, &deg) || std::abs(deg) > 360)
+    throw UsageError("--view '" + view +
+                     "' must be front, right, left, back, oblique or degrees in [-360, 360]");
+  return deg;
 }
 
 } // namespace cli

@@ -108,6 +108,10 @@ double positiveFinite(const std::string& option, double v, bool allowZero = fals
 
 // ---- formatting ------------------------------------------------------------------------------
 std::string fixed(double v, int digits);
+/// --view NAME|DEG of a posture picture: the camera's azimuth about the vertical (degrees from
+/// the front): front 0, right 90, back 180, left -90, oblique 35 (the default), or a number.
+void addViewOption(po::options_description& d, std::string& view);
+double viewAzimuth(const std::string& view);
 json finiteOrNull(double v);
 /// A posture as {dof name: degrees (metres for the base translations)}.
 json postureJson(const fik::Model& m, const Eigen::VectorXd& q);

@@ -22,10 +22,11 @@ namespace cli {
 int cmdPosture(const std::string& name, const std::vector<std::string>& args)
 {
   BodyOptions body;
-  std::string output, png;
+  std::string output, png, view = "oblique";
   std::vector<std::string> dofs;
   po::options_description d("Options");
   body.add(d);
+  addViewOption(d, view);
   d.add_options()("output,o",
                   po::value(&output)->value_name("FILE.vtp")->required(),
                   "write the posture as VTK polydata")(
@@ -43,6 +44,7 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
     return 0;
   requireExtension("--output", output, ".vtp");
   requireExtensionIfGiven("--png", png, ".png");
+  viewAzimuth(view); // a bad --view is a usage error before any work
   prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   Eigen::VectorXd q = m.zeroPosture();
@@ -71,6 +73,7 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
   fik::render::writeXML(poly, output);
   if (!png.empty()) {
     fik::render::SceneOptions o;
+    o.cameraAzimuth = viewAzimuth(view);
     o.title = m.name();
     fik::render::writePNG(fik::render::postureWindow(poly, o), png);
   }

@@ -22,11 +22,12 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
 {
   BodyOptions body;
   ReachSetupOptions how;
-  std::string target, output, png;
+  std::string target, output, png, view = "oblique";
   double tolerance = 0.005;
   bool asJson = false;
   po::options_description d("Options");
   body.add(d);
+  addViewOption(d, view);
   d.add_options()("target",
                   po::value(&target)->value_name("X,Y,Z")->required(),
                   "goal of the grip point, world frame (m): x anterior, y up, z right, origin "
@@ -53,6 +54,7 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
     throw UsageError("--tolerance must be in (0, 1] m");
   requireExtensionIfGiven("--output", output, ".vtp");
   requireExtensionIfGiven("--png", png, ".png");
+  viewAzimuth(view); // a bad --view is a usage error before any work
   prepareOutputs({ output, png });
   const fik::Model m = body.load(vm);
   const fik::Strategy st = how.loadStrategy();
@@ -67,6 +69,7 @@ int cmdSolve(const std::string& name, const std::vector<std::string>& args)
       fik::render::writeXML(poly, output);
     if (!png.empty()) {
       fik::render::SceneOptions o;
+      o.cameraAzimuth = viewAzimuth(view);
       o.title = st.name + " / " + how.chain + " / " + how.hand + ": " +
                 (r.reached ? "reached" : "not reached");
       o.markers.push_back({ goal.x(), goal.y(), goal.z() });
