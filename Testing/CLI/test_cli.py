@@ -255,7 +255,9 @@ class FatigueCommands(unittest.TestCase):
             j = json.loads(out)
             self.assertTrue(j["reached"])
             self.assertGreater(j["max_fatigue"], 0.05)
-            self.assertIn("shoulder", j["most_fatigued"])
+            # The shoulder complex: the glenohumeral flexors or, with the clavicle free in the
+            # arm chain (issue 13 item 3, not done), its elevators.
+            self.assertRegex(j["most_fatigued"], "shoulder|sternoclavicular")
             names = [h["name"] for h in j["half_joints"]]
             self.assertIn("r_shoulder_flexion+", names)
             for h in j["half_joints"]:
