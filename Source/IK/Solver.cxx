@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -84,6 +85,7 @@ struct IKSolver::Workspace
   detail::StepLimits limits;     ///< the bounded step taken
   Eigen::VectorXd before;        ///< solve(): the posture before the last step
   Eigen::VectorXd resid;         ///< evaluate(): a task's dx
+  Eigen::VectorXd scale;         ///< step(): the active DOFs' d_j = w_j^-1/2 (empty: unweighted)
 };
 
 IKSolver::IKSolver(const Model& model, SolverOptions options)
@@ -117,10 +119,24 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt, So
   Workspace& ws = *ws_;
   detail::ActiveSet& active = ws.active;
 
+  // 0. Joint weights: the step is solved in y = D^-1 dq, D = W^-1/2, where the plain
+  // least-norm solution is the weighted one in dq (IKProblem::dofWeights).
+  ws.scale.resize(0);
+  if (pb.dofWeights.size() == model_.numDofs()) {
+    ws.scale.resize(static_cast<Eigen::Index>(pb.activeDofs.size()));
+    for (size_t j = 0; j < pb.activeDofs.size(); ++j)
+      ws.scale[static_cast<Eigen::Index>(j)] = 1.0 / std::sqrt(pb.dofWeights[pb.activeDofs[j]]);
+  }
   // 1. Task levels (LevelSolver.h) and 2. constraint rows (ConstraintRows.h), linearized at q.
-  ws.levels.build(
-    model_, data_, pb, inSolve ? mode->taskScale : 1.0, inSolve ? mode->optionalScale : 1.0);
+  ws.levels.build(model_,
+                  data_,
+                  pb,
+                  inSolve ? mode->taskScale : 1.0,
+                  inSolve ? mode->optionalScale : 1.0,
+                  ws.scale);
   detail::linearizeConstraints(model_, data_, pb, q, ws.rows);
+  if (ws.scale.size() > 0)
+    detail::scaleRows(ws.scale, ws.rows);
   // 3. Null space: the working set starts from the equalities (NullSpace.h); the inequalities
   // that start crosses join it before any task.
   active.start(
@@ -144,7 +160,11 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt, So
   else
     active.activeInequalities(model_, pb, ws.rows, rep.activeConstraints);
 
-  // 5. Step limits: the bounded step is taken (StepLimits.h).
+  // 5. Step limits: the bounded step is taken (StepLimits.h), back in joint coordinates.
+  if (ws.scale.size() > 0) {
+    active.dq.array() *= ws.scale.array();
+    active.restore.array() *= ws.scale.array();
+  }
   ws.limits.take(model_, pb, options_, dt, active.restore, active.dq, q);
   rep.stepNorm = active.dq.norm();
   updateForwardKinematics(model_, data_, q, pb.root, needsMass(pb, inSolve));
@@ -239,6 +259,17 @@ double merit(const IKProblem& pb, const SolveReport& r)
     if (!pb.tasks[i].optional)
       score += r.tasks[i].residual * std::pow(1e-2, std::min(pb.tasks[i].level - top, 4));
   return score + r.supportDrift + std::max(0.0, r.maxConstraintViolation);
+}
+
+/// The optional tasks' residuals, weighted as the posture tasks weigh them (the joint weights):
+/// what the settling phase of solve() decreases.
+double optionalMerit(const IKProblem& pb, const SolveReport& r)
+{
+  double score = 0.0;
+  for (size_t i = 0; i < r.tasks.size(); ++i)
+    if (pb.tasks[i].optional)
+      score += r.tasks[i].residual;
+  return score;
 }
 
 /// Every required task is met, and the constraints and supports hold (to the polish's
@@ -416,11 +447,49 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   StopReason reason = StopReason::IterationCap;
   evaluate(pb, q, rep, true);
   double current = merit(pb, rep);
+  const bool anyOptional =
+    std::any_of(pb.tasks.begin(), pb.tasks.end(), [](const Task& t) { return t.optional; });
+  int settling = 0; // iterations since the required tasks were first met (0: not yet)
+  double settleBest = std::numeric_limits<double>::infinity();
   int it = 0;
   for (; it < options_.maxIterations; ++it) {
     if (requiredMet(pb, rep)) {
-      reason = StopReason::Converged;
-      break;
+      // Settling: the optional tasks go on while they still gain (SolverOptions).
+      const double opt = optionalMerit(pb, rep);
+      const bool gains = opt < settleBest * (1.0 - options_.settleProgress);
+      settleBest = std::min(settleBest, opt);
+      if (!anyOptional || settling >= options_.settleIterations || (settling > 0 && !gains)) {
+        reason = StopReason::Converged;
+        break;
+      }
+      ++settling;
+      mode.taskScale = std::min(1.0, mode.taskScale * 1.5);
+      mode.optionalScale = std::min(1.0, mode.optionalScale * 1.5);
+      Eigen::VectorXd& before = ws_->before;
+      before = q;
+      const SolveReport kept = rep;
+      last = step(pb, q, options_.dt, &mode);
+      lastIds = mode.activeIds;
+      evaluate(pb, q, rep, true);
+      if (!last.feasible || !requiredMet(pb, rep)) {
+        // A settling step may cost the required tasks a second-order error: shorter ones,
+        // else the last posture that met them is the answer.
+        bool ok = false;
+        for (double alpha = 0.5; last.feasible && alpha >= 0.125 && !ok; alpha *= 0.5) {
+          shorten(pb, q, alpha);
+          evaluate(pb, q, rep, true);
+          ok = requiredMet(pb, rep);
+        }
+        if (!ok) {
+          q = before;
+          rep = kept;
+          kinematics(pb, q, true);
+          reason = StopReason::Converged;
+          break;
+        }
+      }
+      current = merit(pb, rep);
+      continue;
     }
     Eigen::VectorXd& before = ws_->before;
     before = q;

@@ -75,6 +75,14 @@ struct SolverOptions
   /// optimistic: the stop only ends early what the iteration cap would have ended short of the
   /// goal anyway. 0 disables.
   double projectedProgressFactor = 1.0;
+  /// solve(): once every required task is met, the optional tasks (the rest posture, CoM
+  /// centring, flexing legs) go on for up to this many iterations, while their weighted
+  /// residual still falls by settleProgress (relative) per iteration and the required tasks
+  /// stay met: the posture then minimizes the optional tasks' error among those that meet the
+  /// required ones (the joint-displacement objective of the rest posture, with the joint
+  /// weights), instead of being wherever the path to the goal left it. 0 disables.
+  int settleIterations = 40;
+  double settleProgress = 2e-3;
   /// solve(): when a step gives the highest required level less than half of what its
   /// linearization promised, the optional tasks' steps are halved (and grow back by 1.5 after
   /// a step that gave it): their null-space motion costs the top level second-order errors.
@@ -128,6 +136,13 @@ struct IKProblem
   /// orientation) shrunk by balanceMargin; empty: no balance constraint.
   std::vector<Eigen::Vector2d> supportPolygon;
   double balanceMargin = 0.01; ///< m
+  /// Joint weights w_k of the weighted least-norm solution (one per model DOF, > 0; empty: all
+  /// 1). Every level then minimizes dq^T W dq among its solutions, W = diag(w): a DOF of
+  /// weight 10 moves about a tenth as much as one of weight 1 for the same task effect (the
+  /// weighted pseudo-inverse J W^-1 J^T of Whitney 1969 and Zhang, Kuo & Chaffin 1998), and a
+  /// posture task weighs its DOF k's error by w_k (a joint-displacement objective, as in
+  /// Santos). The hard constraints hold as before.
+  Eigen::VectorXd dofWeights;
 };
 
 /// A task's state at the end of a solve.

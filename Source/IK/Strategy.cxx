@@ -81,7 +81,9 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
                "feet_on_floor",
                "supports",
                "support_polygon_sites",
+               "support_polygon_points",
                "balance_margin_m",
+               "joint_weights",
                "chains",
                "tasks",
                "notes" });
@@ -107,6 +109,30 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
   };
   s.supports = strings("supports");
   s.supportPolygonSites = strings("support_polygon_sites");
+  if (r.has(doc, "support_polygon_points")) {
+    const json& a = r.array(doc, "", "support_polygon_points");
+    for (size_t i = 0; i < a.size(); ++i) {
+      const std::string w = "/support_polygon_points/" + std::to_string(i);
+      r.onlyKeys(a[i], w, { "segment", "point_m", "notes" });
+      Strategy::PolygonPoint pp;
+      pp.segment = r.string(a[i], w, "segment");
+      const json& v = r.array(a[i], w, "point_m");
+      if (v.size() != 3)
+        r.fail(w + "/point_m", "expected [x, y, z] in metres");
+      for (int k = 0; k < 3; ++k) {
+        pp.point[k] = r.number(v[static_cast<size_t>(k)], w + "/point_m/" + std::to_string(k));
+        if (std::abs(pp.point[k]) > 2.0)
+          r.fail(w + "/point_m/" + std::to_string(k), "must be within 2 m of the segment origin");
+      }
+      s.supportPolygonPoints.push_back(pp);
+    }
+  }
+  if (r.has(doc, "joint_weights")) {
+    s.jointWeights = r.numberMap(doc, "", "joint_weights");
+    for (const auto& [pat, wgt] : s.jointWeights)
+      if (!(wgt >= 1e-3 && wgt <= 1e6))
+        r.fail("/joint_weights/" + pat, "a joint weight must be in [0.001, 1e6]");
+  }
   s.balanceMargin = r.optNumber(doc, "", "balance_margin_m", 0.02);
   if (s.balanceMargin < 0 || s.balanceMargin > 0.2)
     r.fail("/balance_margin_m", "must be in [0, 0.2] m");
@@ -151,6 +177,7 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
                  "max_step",
                  "tolerance",
                  "ground_only",
+                 "cone_deg",
                  "dofs_deg",
                  "optional",
                  "only_dofs",
@@ -181,6 +208,10 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
       goalTask(TaskType::Position, "position", 0.1, 1e-4);
     } else if (type == "look_at") {
       goalTask(TaskType::LookAt, "look-at", 0.3, 2.0 * kDegToRad);
+      const double cone = r.optNumber(t, w, "cone_deg", 0.0);
+      if (!(cone >= 0 && cone < 90))
+        r.fail(w + "/cone_deg", "the gaze cone's half-angle must be in [0, 90) degrees");
+      st.task.cone = cone * kDegToRad;
     } else if (type == "com") {
       st.task.type = TaskType::CenterOfMass;
       st.targetKind = r.string(t, w, "target");
@@ -206,6 +237,8 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
       r.fail(w + "/type",
              "unknown task type '" + type + "' (expected position, look_at, com, posture)");
     }
+    if (type != "look_at" && r.has(t, "cone_deg"))
+      r.fail(w + "/cone_deg", "only a look_at task has a gaze cone");
     if (!(st.task.maxStep > 0) || !(st.task.tolerance > 0))
       r.fail(w, "max_step and tolerance must be > 0");
     if (r.has(t, "only_dofs")) {
@@ -362,10 +395,45 @@ ReachSetup::ReachSetup(const Model& model,
     if (!any)
       throw Error(where + ": support polygon site '" + pat + "' matches no site");
   }
+  for (const Strategy::PolygonPoint& pp : strategy.supportPolygonPoints) {
+    bool any = false;
+    for (int i = 0; i < model.numSegments(); ++i)
+      if (matchPattern(substitute(pp.segment, hand),
+                       model.segments()[static_cast<size_t>(i)].name)) {
+        const Eigen::Vector3d p = data.pose[static_cast<size_t>(i)] * pp.point;
+        pts.emplace_back(p.x(), p.z());
+        any = true;
+      }
+    if (!any)
+      throw Error(where + ": support polygon point's segment '" + pp.segment +
+                  "' matches no segment");
+  }
   if (!pts.empty()) {
     polygon_ = convexHull(pts);
     if (polygon_.size() < 3)
       throw Error(where + ": the support polygon is degenerate");
+  }
+
+  // Joint weights: the longest matching pattern's, divided by the square of the DOF's range
+  // of motion (rad) for a revolute DOF: a displacement counts as a fraction of the range, as
+  // in Santos' discomfort (Marler et al. 2005), so a small range (vl5 rotation, 14 degrees)
+  // weighs more than a large one (elbow flexion, 150 degrees) at the same file weight.
+  if (!strategy.jointWeights.empty()) {
+    weights_ = Eigen::VectorXd::Ones(model.numDofs());
+    for (int k = 0; k < model.numDofs(); ++k) {
+      const Dof& dof = model.dofs()[static_cast<size_t>(k)];
+      size_t best = 0;
+      for (const auto& [pat, wgt] : strategy.jointWeights) {
+        const std::string p = substitute(pat, hand);
+        if (p.size() >= best && matchPattern(p, dof.name)) {
+          best = p.size();
+          weights_[k] = wgt;
+        }
+      }
+      const double range = dof.upper - dof.lower;
+      if (dof.type == DofType::Revolute && range > 1e-6 && range <= 2 * M_PI + 1e-9)
+        weights_[k] /= range * range;
+    }
   }
 
   // Tasks.
@@ -473,6 +541,7 @@ IKProblem ReachSetup::problem(const Eigen::Vector3d& goal) const
   p.supports = supports_;
   p.supportPolygon = polygon_;
   p.balanceMargin = strategy_.balanceMargin;
+  p.dofWeights = weights_;
   return p;
 }
 

@@ -39,7 +39,19 @@ struct Strategy
   bool feetOnFloor = true; ///< shift the start posture so the lowest sole site touches y = 0
   std::vector<std::string> supports;            ///< segment name patterns held at their start pose
   std::vector<std::string> supportPolygonSites; ///< site patterns; empty: no balance
-  double balanceMargin = 0.02;                  ///< m
+  /// More points of the balance polygon: a segment name pattern and a point in that segment's
+  /// frame (m), taken at the start posture (the seat under the thighs, say).
+  struct PolygonPoint
+  {
+    std::string segment;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  };
+  std::vector<PolygonPoint> supportPolygonPoints;
+  double balanceMargin = 0.02; ///< m
+  /// Joint weights of the weighted least-norm IK step (IKProblem::dofWeights): DOF name
+  /// pattern -> weight; a DOF matched by several patterns takes the longest pattern's, others
+  /// weigh 1.
+  std::map<std::string, double> jointWeights;
   std::map<std::string, std::vector<std::string>> chains; ///< chain -> DOF name patterns
   std::vector<StrategyTask> tasks;
   std::string source; ///< file it came from
@@ -75,6 +87,8 @@ public:
   /// The start posture (strategy's initial posture, feet on the floor).
   const Eigen::VectorXd& startPosture() const { return start_; }
   const std::vector<int>& activeDofs() const { return active_; }
+  /// The joint weights per model DOF (empty when the strategy has none).
+  const Eigen::VectorXd& jointWeights() const { return weights_; }
   const Root& root() const { return root_; }
   int gripSite() const { return grip_; }
   /// The support polygon (x, z) of the start posture, convex hull; empty without balance.
@@ -102,6 +116,7 @@ private:
   std::vector<std::pair<int, Eigen::Isometry3d>> supports_;
   std::vector<Task> tasks_; ///< resolved, goal-free
   std::vector<int> goalTasks_;
+  Eigen::VectorXd weights_; ///< per model DOF (empty: no joint weights)
 };
 
 /// The answer of a reach query.

@@ -206,6 +206,19 @@ double Task::compute(const Model& model,
       }
       res = directionRows(
         T.linear() * axis.normalized(), to.normalized(), wantJ ? &Jw : nullptr, J, dx);
+      if (cone > 0) {
+        // An inequality: the target within the cone is seen by the eyes alone. Inside, the
+        // rows vanish (the lower levels keep the whole freedom of the neck); outside, only the
+        // angle beyond the cone is asked for, along the same great circle.
+        if (res <= cone) {
+          if (wantJ)
+            J.setZero();
+          dx.setZero();
+          return 0.0;
+        }
+        dx *= (res - cone) / res;
+        res -= cone;
+      }
       break;
     }
     case TaskType::Posture: {

@@ -51,6 +51,11 @@ struct Task
   Eigen::Matrix3d targetRotation = Eigen::Matrix3d::Identity(); ///< Orientation, FixedPose
   Eigen::Vector3d targetPosition = Eigen::Vector3d::Zero();     ///< FixedPose
   bool axes[3] = { true, true, true }; ///< Position, CenterOfMass: controlled world axes
+  /// LookAt: half-angle (rad) of the cone around the gaze axis within which the target counts
+  /// as seen (the eyes turn in the head): inside it the task asks for nothing and takes no
+  /// direction from the lower levels (zero rows); outside it the gaze axis turns until the
+  /// target is on the cone. The residual is the angle beyond the cone. 0: an exact aim.
+  double cone = 0.0;
 
   /// DOFs the task may use (empty: all); the Jacobian columns of the others are zeroed, so a
   /// task such as CoM centring can be kept off the free arm.

@@ -143,6 +143,18 @@ void linearizeConstraints(const Model& model,
       row.norm = row.c.norm();
 }
 
+void scaleRows(const Eigen::VectorXd& scale, std::vector<Row>& rows)
+{
+  for (Row& row : rows) {
+    if (row.bound >= 0) {
+      row.r /= scale[row.bound];
+    } else {
+      row.c.array() *= scale.transpose().array();
+      row.norm = row.c.norm();
+    }
+  }
+}
+
 std::string constraintName(const Model& model, const IKProblem& pb, int kind, int index)
 {
   switch (static_cast<Row::Kind>(kind)) {

@@ -49,6 +49,11 @@ void linearizeConstraints(const Model& model,
                           const Eigen::VectorXd& q,
                           std::vector<Row>& rows);
 
+/// The rows in the weighted coordinates y = D^-1 dq (D = diag(scale) over the active DOFs):
+/// c D for a general row, and a joint-limit row's bound divided by its d_j (it stays a unit
+/// row). The norms are set again.
+void scaleRows(const Eigen::VectorXd& scale, std::vector<Row>& rows);
+
 /// The first joint-limit row in linearizeConstraints()'s order (the rows before it are the
 /// user's constraints).
 inline size_t firstLimitRow(const IKProblem& pb)

@@ -10,10 +10,17 @@ void TaskLevels::build(const Model& model,
                        const Data& data,
                        const IKProblem& pb,
                        double taskScale,
-                       double optionalScale)
+                       double optionalScale,
+                       const Eigen::VectorXd& scale)
 {
   const std::vector<int>& act = pb.activeDofs;
   const Eigen::Index na = static_cast<Eigen::Index>(act.size());
+  const bool weighted = scale.size() == na;
+  if (weighted) {
+    column.assign(static_cast<size_t>(model.numDofs()), -1);
+    for (Eigen::Index j = 0; j < na; ++j)
+      column[static_cast<size_t>(act[static_cast<size_t>(j)])] = static_cast<int>(j);
+  }
   order.clear();
   for (size_t i = 0; i < pb.tasks.size(); ++i)
     order.emplace_back(pb.tasks[i].level, static_cast<int>(i));
@@ -39,6 +46,17 @@ void TaskLevels::build(const Model& model,
       const Task& t = pb.tasks[static_cast<size_t>(order[i].second)];
       t.evaluate(model, data, act, Jt, dxt); // the active DOFs' columns
       goal2 += dxt.squaredNorm();
+      if (weighted) {
+        if (t.type == TaskType::Posture) {
+          for (Eigen::Index r = 0; r < dxt.size(); ++r) {
+            const int j = column[static_cast<size_t>(t.dofs[static_cast<size_t>(r)])];
+            if (j >= 0)
+              dxt[r] /= scale[j];
+          }
+        } else {
+          Jt *= scale.asDiagonal();
+        }
+      }
       Jl.middleRows(r, t.rows()) = Jt;
       dl.segment(r, t.rows()) = taskScale * (t.optional ? optionalScale : 1.0) * dxt;
       r += t.rows();

@@ -30,12 +30,17 @@ struct TaskLevels
   Eigen::VectorXd dxt;                    ///< one task's dx
 
   /// Evaluates every task at data's posture: dx = taskScale dx_task, and optionalScale times
-  /// that for the optional tasks (solve()'s trust region; 1 and 1 for step(dt)).
+  /// that for the optional tasks (solve()'s trust region; 1 and 1 for step(dt)). scale (the
+  /// active DOFs' d_j = w_j^-1/2, or empty): the levels in the weighted coordinates
+  /// y = D^-1 dq, J D; a posture task's row for DOF j becomes e_j^T with dx_j / d_j (the same
+  /// task, its error weighted by w_j), so that a rest posture stays J = I.
   void build(const Model& model,
              const Data& data,
              const IKProblem& pb,
              double taskScale,
-             double optionalScale);
+             double optionalScale,
+             const Eigen::VectorXd& scale);
+  std::vector<int> column; ///< build(): model DOF -> active column (-1: not active)
 };
 
 /// Numerically filtered damped least-squares increment of one level in the null space P
