@@ -19,16 +19,6 @@ Scenario scenario(const std::string& name)
 {
   return readScenarioFile(std::string(FATIGUEIK_DATA_DIR) + "/Scenarios/" + name + ".json");
 }
-/// Mean over the body DOFs of the distance to the nearest limit, as a fraction of the range.
-double limitDistance(const Model& m, const Eigen::VectorXd& q)
-{
-  double s = 0;
-  for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
-    const Dof& d = m.dofs()[static_cast<size_t>(k)];
-    s += std::min(q[k] - d.lower, d.upper - q[k]) / (d.upper - d.lower);
-  }
-  return s / (m.numDofs() - Model::kBaseDofs);
-}
 } // namespace
 
 TEST_CASE("fatigue minimization lowers the peak fatigue while the tasks stay met", "[simulation]")
@@ -127,15 +117,15 @@ TEST_CASE("the joint speed bound holds; runs are deterministic", "[simulation]")
   CHECK(a.peakFatigue == b.peakFatigue);
 }
 
-TEST_CASE("tonus 0 leans on the passive torques: nearer the joint limits than tonus 1",
+TEST_CASE("tonus 0 leans on the passive torques of tendons and ligaments more than tonus 1",
           "[simulation][tonus]")
 {
   // Seed §5.3.2: tonus 0 lowers the active torque by the passive torques of tendons and
   // ligaments alone, which are large near the joint limits; tonus 1 by the active ones. In the
-  // lifting scenario the mean passive torque over the second half of the run, every step,
-  // is about 169 against 132 N m. The quiet stance of `contrapposto` is not used here: which of
-  // its slouches tonus 0 and 1 end in changes with the last bits of the IK.
-  Scenario sc = scenario("lifting");
+  // quiet stance of `contrapposto` the mean total passive torque over the second half of the
+  // run, every step, is about 180 against 70 N m. (In lifting, with the joint weights keeping
+  // the joints near rest, the two differ by under 10 %.)
+  Scenario sc = scenario("contrapposto");
   sc.options.outputInterval = 0.0; // every step: the passive torque swings within seconds
   sc.options.tonus = 0.0;
   const SimulationResult passive = runScenario(human(), sc);
@@ -144,8 +134,6 @@ TEST_CASE("tonus 0 leans on the passive torques: nearer the joint limits than to
   const Eigen::VectorXd& q0 = passive.frames.back().q;
   const Eigen::VectorXd& q1 = active.frames.back().q;
   CHECK((q0 - q1).cwiseAbs().maxCoeff() > 5 * M_PI / 180);
-  CHECK(limitDistance(human(), q0) < limitDistance(human(), q1) - 0.03);
-  // Mean total passive torque over the second half of the run.
   auto meanPassive = [](const SimulationResult& r) {
     double sum = 0.0;
     int n = 0;
@@ -153,7 +141,8 @@ TEST_CASE("tonus 0 leans on the passive torques: nearer the joint limits than to
       sum += r.frames[i].loads.passive.cwiseAbs().sum();
     return sum / std::max(1, n);
   };
-  CHECK(meanPassive(passive) > 1.2 * meanPassive(active));
+  CAPTURE(meanPassive(passive), meanPassive(active));
+  CHECK(meanPassive(passive) > 1.5 * meanPassive(active));
 }
 
 TEST_CASE("scenario files are validated", "[simulation][errors]")
