@@ -84,6 +84,7 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
                "support_polygon_points",
                "balance_margin_m",
                "joint_weights",
+               "range_deg",
                "chains",
                "tasks",
                "notes" });
@@ -132,6 +133,20 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
     for (const auto& [pat, wgt] : s.jointWeights)
       if (!(wgt >= 1e-3 && wgt <= 1e6))
         r.fail("/joint_weights/" + pat, "a joint weight must be in [0.001, 1e6]");
+  }
+  if (r.has(doc, "range_deg")) {
+    const json& o = doc.at("range_deg");
+    if (!o.is_object())
+      r.fail("/range_deg", "expected an object: DOF pattern -> [lower, upper] in degrees");
+    for (const auto& [pat, v] : o.items()) {
+      const std::string w = "/range_deg/" + pat;
+      if (!v.is_array() || v.size() != 2)
+        r.fail(w, "expected [lower, upper] in degrees");
+      const double lo = r.number(v[0], w + "/0"), hi = r.number(v[1], w + "/1");
+      if (!(lo < hi) || std::abs(lo) > 360 || std::abs(hi) > 360)
+        r.fail(w, "expected lower < upper, within 360 degrees");
+      s.rangeDeg[pat] = { lo, hi };
+    }
   }
   s.balanceMargin = r.optNumber(doc, "", "balance_margin_m", 0.02);
   if (s.balanceMargin < 0 || s.balanceMargin > 0.2)
@@ -436,6 +451,29 @@ ReachSetup::ReachSetup(const Model& model,
     }
   }
 
+  // Narrowed ranges: c q <= b rows on the chain's DOFs (the start posture must satisfy them).
+  for (const auto& [pat, range] : strategy.rangeDeg) {
+    for (int k : active_) { // a pattern may name DOFs outside this chain
+      const Dof& dof = model.dofs()[static_cast<size_t>(k)];
+      if (!matchPattern(substitute(pat, hand), dof.name))
+        continue;
+      const double lo = range.first * M_PI / 180.0, hi = range.second * M_PI / 180.0;
+      if (start_[k] < lo - 1e-9 || start_[k] > hi + 1e-9)
+        throw Error(where + ": the start posture's " + dof.name + " is outside range_deg '" +
+                    pat + "'");
+      LinearConstraint up, down;
+      up.name = dof.name + " strategy upper bound";
+      up.c = Eigen::VectorXd::Zero(model.numDofs());
+      up.c[k] = 1.0;
+      up.b = hi;
+      down.name = dof.name + " strategy lower bound";
+      down.c = -up.c;
+      down.b = -lo;
+      ranges_.push_back(up);
+      ranges_.push_back(down);
+    }
+  }
+
   // Tasks.
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const auto& p : polygon_)
@@ -542,6 +580,7 @@ IKProblem ReachSetup::problem(const Eigen::Vector3d& goal) const
   p.supportPolygon = polygon_;
   p.balanceMargin = strategy_.balanceMargin;
   p.dofWeights = weights_;
+  p.constraints.insert(p.constraints.end(), ranges_.begin(), ranges_.end());
   return p;
 }
 

@@ -52,6 +52,10 @@ struct Strategy
   /// pattern -> weight; a DOF matched by several patterns takes the longest pattern's, others
   /// weigh 1.
   std::map<std::string, double> jointWeights;
+  /// Joint ranges the strategy narrows (DOF name pattern -> [lower, upper] in degrees), as
+  /// hard inequalities beside the model's limits: the trunk recline of an unsupported seated
+  /// person, say. Only the chain's DOFs are bound.
+  std::map<std::string, std::pair<double, double>> rangeDeg;
   std::map<std::string, std::vector<std::string>> chains; ///< chain -> DOF name patterns
   std::vector<StrategyTask> tasks;
   std::string source; ///< file it came from
@@ -117,6 +121,7 @@ private:
   std::vector<Task> tasks_; ///< resolved, goal-free
   std::vector<int> goalTasks_;
   Eigen::VectorXd weights_; ///< per model DOF (empty: no joint weights)
+  std::vector<LinearConstraint> ranges_; ///< the strategy's narrowed ranges, as inequalities
 };
 
 /// The answer of a reach query.
