@@ -30,13 +30,18 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
   BodyOptions body;
   ReachSetupOptions how;
   std::string target, csv, plot, output;
+  std::vector<std::string> dofs;
   double loadKg = 0.0, duration = -1.0, sample = 0.0;
   bool asJson = false;
   po::options_description d("Options");
   body.add(d);
   d.add_options()("target",
-                  po::value(&target)->value_name("X,Y,Z")->required(),
-                  "where the grip holds the load (m, world frame)");
+                  po::value(&target)->value_name("X,Y,Z"),
+                  "where the grip holds the load (m, world frame)")(
+    "dof",
+    po::value(&dofs)->value_name("NAME=DEG")->composing(),
+    "hold a prescribed posture instead of reaching a target: the strategy's start posture "
+    "with this DOF set (degrees; metres for base_tx/ty/tz); repeatable");
   how.add(d);
   d.add_options()(
     "load", po::value(&loadKg)->value_name("KG")->default_value(0.0), "mass held in the hand (kg)")(
@@ -50,14 +55,20 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     "output,o", po::value(&output)->value_name("FILE.vtp"), "the held posture");
   po::variables_map vm;
   if (!parse(name,
-             "--target X,Y,Z --duration S [--load KG] [--strategy S] [--chain C] [options]\n\n"
-             "Reaches the target, holds the posture with the load for the duration, and\n"
-             "reports every half-joint's torque, target load and fatigue over time.",
+             "(--target X,Y,Z | --dof NAME=DEG ...) --duration S [--load KG] [--strategy S]\n"
+             "       [--chain C] [options]\n\n"
+             "Reaches the target (or takes the prescribed posture), holds the posture with the\n"
+             "load for the duration, and reports every half-joint's torque, target load and\n"
+             "fatigue over time.",
              d,
              args,
              vm))
     return 0;
-  const Eigen::Vector3d goal = parsePoint("--target", target);
+  if (target.empty() == dofs.empty())
+    throw UsageError(target.empty() ? "give --target X,Y,Z or a prescribed posture (--dof)"
+                                    : "--target and --dof exclude each other: reach a target, "
+                                      "or hold a prescribed posture");
+  Eigen::Vector3d goal = target.empty() ? Eigen::Vector3d::Zero() : parsePoint("--target", target);
   positiveFinite("--duration", duration, true);
   positiveFinite("--load", loadKg, true);
   if (loadKg > 200)
@@ -86,8 +97,20 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
   const fik::PointQueryOptions query;
   fik::IKSolver solver(m, query.ik);
   fik::Data scratch(m);
-  const fik::PointAnswer r =
-    fik::reachAndHold(solver, scratch, context, goal, Eigen::VectorXd(), query);
+  fik::PointAnswer r;
+  bool balanced = true;
+  if (dofs.empty()) {
+    r = fik::reachAndHold(solver, scratch, context, goal, Eigen::VectorXd(), query);
+  } else {
+    // A prescribed posture: the start posture with the given DOFs, held as it is (no IK).
+    r.posture = setup.startPosture();
+    applyDofAngles(m, dofs, r.posture);
+    fik::forwardKinematics(m, scratch, r.posture);
+    goal = fik::sitePosition(m, scratch, setup.gripSite());
+    r.reached = true;
+  }
+  if (r.posture.size() > 0)
+    balanced = solver.evaluate(setup.problemWithoutGoal(), r.posture).comInSupport;
   const fik::HoldResult hr = fik::holdPosture(
     m, context.passive(), r.posture, context.loadCase(), duration, sample, scratch);
   const int nh = m.numHalfJoints();
@@ -167,7 +190,8 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
       if (hr.loads.targetLoad[h] > 0)
         halves.push_back(halfJson(h));
     json j{ { "reached", r.reached },
-            { "status", fik::toString(r.status) },
+            { "status", dofs.empty() ? fik::toString(r.status) : "prescribed" },
+            { "com_in_support", balanced },
             { "position_error_m", r.positionError },
             { "duration_s", duration },
             { "load_kg", loadKg },
@@ -188,7 +212,10 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  std::cout << (r.reached ? fik::toString(r.status) : "NOT reached (holding the closest posture)")
+  std::cout << (!dofs.empty() ? std::string("prescribed posture")
+                 : r.reached ? fik::toString(r.status)
+                             : "NOT reached (holding the closest posture)")
+            << (balanced ? "" : " (CoM outside the support polygon)")
             << ", " << fixed(loadKg, 1) << " kg held for " << fixed(duration, 1) << " s ("
             << st.name << " / " << how.chain << ")\n";
   if (hr.overload)

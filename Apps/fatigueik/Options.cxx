@@ -1,6 +1,7 @@
 #include "Options.h"
 
 #include "Body/ModelIO.h"
+#include "Common/Error.h"
 #include "Common/Files.h"
 
 #include <map>
@@ -8,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -117,6 +119,12 @@ void requireExtension(const std::string& option, const std::string& path, const 
 {
   if (extensionOf(path) != ext)
     throw UsageError(option + " '" + path + "' must end in " + ext);
+  // Debian's VTK renders through X only: without a display the first render aborts the
+  // process, so a picture asked for without one is an error before any work.
+  const char* display = std::getenv("DISPLAY");
+  if (ext == ".png" && (display == nullptr || *display == '\0'))
+    throw fik::Error(option + " " + path +
+                     ": pictures need an X display (none is set: run under xvfb-run -a)");
 }
 
 void requireExtensionIfGiven(const std::string& option,
@@ -175,6 +183,28 @@ bool parseNumbers(const std::string& text, size_t n, double* out)
     start = comma + 1;
   }
   return count == n;
+}
+
+void applyDofAngles(const fik::Model& m, const std::vector<std::string>& dofs, Eigen::VectorXd& q)
+{
+  for (const std::string& s : dofs) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos)
+      throw UsageError("--dof '" + s + "' must be NAME=DEGREES");
+    const int k = m.dofIndex(s.substr(0, eq));
+    double v;
+    std::istringstream in(s.substr(eq + 1));
+    if (!(in >> v) || !(in >> std::ws).eof() || !std::isfinite(v))
+      throw UsageError("--dof '" + s + "': '" + s.substr(eq + 1) + "' is not a finite number");
+    const fik::Dof& dof = m.dofs()[static_cast<size_t>(k)];
+    const bool rev = dof.type == fik::DofType::Revolute;
+    q[k] = rev ? v * M_PI / 180.0 : v;
+    if (q[k] < dof.lower - 1e-12 || q[k] > dof.upper + 1e-12) {
+      const double f = rev ? 180.0 / M_PI : 1.0;
+      throw fik::Error("--dof " + s + " is outside the limits of " + dof.name + " [" +
+                       fixed(dof.lower * f, 1) + ", " + fixed(dof.upper * f, 1) + "]");
+    }
+  }
 }
 
 Eigen::Vector3d parsePoint(const std::string& option, const std::string& text)

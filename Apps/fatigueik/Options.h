@@ -103,6 +103,9 @@ constexpr double kMaxCoordinate = 1000.0;
 bool parseNumbers(const std::string& text, size_t n, double* out);
 /// Parses "X,Y,Z" (metres) into a finite vector within kMaxCoordinate.
 Eigen::Vector3d parsePoint(const std::string& option, const std::string& text);
+/// Sets the DOFs named by --dof NAME=DEG strings in q (degrees; metres for base_tx/ty/tz),
+/// each checked against its limits (fik::Error names the DOF and its range).
+void applyDofAngles(const fik::Model& m, const std::vector<std::string>& dofs, Eigen::VectorXd& q);
 /// Checks v is finite and > 0 (>= 0 with allowZero); returns it.
 double positiveFinite(const std::string& option, double v, bool allowZero = false);
 

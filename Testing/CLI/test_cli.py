@@ -102,6 +102,19 @@ class BadInput(unittest.TestCase):
         self.assertEqual(code, 1)
         self.assertIn("/nonexistent-dir/m.json", err)
 
+    def test_a_picture_without_a_display_is_an_error_not_a_signal(self):
+        env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+        with tempfile.TemporaryDirectory() as d:
+            for args in (("posture", "-o", os.path.join(d, "p.vtp"), "--png", os.path.join(d, "p.png")),
+                         ("solve", "--target", "0.4,1.2,0.2", "--png", os.path.join(d, "s.png")),
+                         ("hold", "--target", "0.4,1.2,0.2", "--duration", "5",
+                          "--plot", os.path.join(d, "h.png"))):
+                p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120, env=env)
+                self.assertEqual(p.returncode, 1, (args, p.stderr))
+                self.assertIn("X display", p.stderr)
+                self.assertIn("xvfb-run", p.stderr)
+                self.assertEqual(os.listdir(d), [])  # nothing written
+
     def test_every_subcommand_has_help(self):
         for sub in ("model", "posture", "solve", "endurance", "hold", "simulate", "reach"):
             code, out, _ = run(sub, "--help")
@@ -150,6 +163,30 @@ class PostureCommand(unittest.TestCase):
             # (skull, hands, feet).
             self.assertEqual(poly.GetNumberOfLines(), 18 + 5)
             self.assertIsNotNone(poly.GetCellData().GetArray("SegmentMass_kg"))
+
+    def test_posture_of_a_target_is_the_solved_one(self):
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+        with tempfile.TemporaryDirectory() as d:
+            vtp = os.path.join(d, "p.vtp")
+            code, out, err = run("posture", "-o", vtp, "--target", "0.45,1.3,0.2")
+            self.assertEqual(code, 0, err)
+            self.assertIn("reached", out)
+            r = vtkXMLPolyDataReader()
+            r.SetFileName(vtp)
+            r.Update()
+            fd = r.GetOutput().GetFieldData()
+            names = fd.GetAbstractArray("DofNames")
+            posture = fd.GetArray("Posture_deg")
+            got = {names.GetValue(i): posture.GetValue(i) for i in range(names.GetNumberOfValues())}
+            code, out, err = run("solve", "--json", "--target", "0.45,1.3,0.2")
+            self.assertEqual(code, 0, err)
+            want = json.loads(out)["posture_deg"]
+            for k, v in want.items():
+                self.assertAlmostEqual(got[k], v, places=6, msg=k)
+            # --target and --dof together: the DOF is set after the solve.
+            code, _, err = run("posture", "-o", vtp, "--target", "0.45,1.3,0.2",
+                               "--dof", "l_elbow_flexion=45")
+            self.assertEqual(code, 0, err)
 
 
 class SolveCommand(unittest.TestCase):
@@ -270,6 +307,36 @@ class FatigueCommands(unittest.TestCase):
             self.assertEqual(len(lines), 2 + 201 * 82)  # 201 samples x 82 half-joints
             with open(png, "rb") as f:
                 self.assertEqual(f.read(4), b"\x89PNG")
+
+    def test_hold_a_prescribed_posture(self):
+        # A straight arm at 90 degrees of flexion (issue 13 item 8): the arm is horizontal, at
+        # shoulder height, and 2 kg in the grip add 2 g times the grip's lever arm to the
+        # shoulder flexors' torque (the lever: the arm's length plus part of the hand).
+        model = json.loads(run("model", "--json")[1])
+        def hold(kg):
+            code, out, err = run("hold", "--dof", "r_shoulder_flexion=90", "--dof", "r_elbow_flexion=0",
+                                 "--load", kg, "--duration", "60", "--json")
+            self.assertEqual(code, 0, err)
+            return json.loads(out)
+        with0, with2 = hold("0"), hold("2")
+        self.assertEqual(with2["status"], "prescribed")
+        self.assertTrue(with2["com_in_support"])
+        self.assertAlmostEqual(with2["posture_deg"]["r_shoulder_flexion"], 90.0, places=9)
+        self.assertAlmostEqual(with2["posture_deg"]["r_elbow_flexion"], 0.0, places=9)
+        self.assertAlmostEqual(with2["target_m"][1], model["shoulder_height_m"], delta=0.01)
+        tau = {j["name"]: j["torque_Nm"] for j in with2["half_joints"]}
+        tau0 = {j["name"]: j["torque_Nm"] for j in with0["half_joints"]}
+        lever = (tau["r_shoulder_flexion+"] - tau0["r_shoulder_flexion+"]) / (2 * 9.81)
+        self.assertGreater(lever, model["arm_length_m"])
+        self.assertLess(lever, model["arm_length_m"] + model["hand_length_m"])
+        self.assertEqual(with2["most_fatigued"], "r_shoulder_flexion+")
+        for args, needle in ((("--dof", "r_shoulder_flexion=90", "--target", "0.4,1.2,0.2"), "exclude"),
+                             ((), "--target"),
+                             (("--dof", "r_shoulder_flexion=300"), "outside the limits")):
+            code, _, err = run("hold", "--duration", "10", *args)
+            self.assertNotEqual(code, 0)
+            self.assertLess(code, 128)
+            self.assertIn(needle, err)
 
     def test_heavier_load_fatigues_more(self):
         fat = []
