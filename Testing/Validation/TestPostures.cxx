@@ -1,0 +1,251 @@
+// Validation: the postures behind the answers are ones a person adopts (issue 13 items 1, 2, 4):
+// the arm does easy reaches with the trunk upright, the trunk joins beyond arm's length, nearby
+// targets give nearby postures, the gaze uses the eyes and the neck, crouch squats, seated
+// stays balanced on the seat, a symmetric task gives a symmetric posture. Each test cites its
+// reference; Documentation/Validation.md has the tables and the pictures.
+#include "Body/DefaultHuman.h"
+#include "Common/Units.h"
+#include "Fatigue/Simulation.h"
+#include "IK/Strategy.h"
+#include "Kinematics/Kinematics.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace fik;
+
+namespace {
+
+const Model& male()
+{
+  static const Model m = buildDefaultHuman();
+  return m;
+}
+
+struct Solved
+{
+  ReachResult r;
+  Eigen::VectorXd q;
+  double thoraxLean = 0; ///< deg, the thorax's long axis from the vertical
+  double deg(const Model& m, const std::string& dof) const
+  {
+    return q[m.dofIndex(dof)] * kRadToDeg;
+  }
+};
+
+Solved solveAt(const Model& m,
+               const std::string& strategy,
+               const std::string& chain,
+               const Eigen::Vector3d& goal)
+{
+  const ReachSetup setup(m, loadStrategy(strategy, FATIGUEIK_DATA_DIR), chain, Hand::Right);
+  IKSolver solver(m);
+  Solved s;
+  s.r = reach(solver, setup, goal, Eigen::VectorXd());
+  s.q = solver.data().q;
+  const Eigen::Vector3d axis =
+    solver.data().pose[static_cast<size_t>(m.segmentIndex("thorax"))].linear().col(1);
+  s.thoraxLean = std::acos(std::clamp(axis.y(), -1.0, 1.0)) * kRadToDeg;
+  return s;
+}
+
+bool spineDof(const std::string& n)
+{
+  return n.rfind("vl5_", 0) == 0 || n.rfind("vt10_", 0) == 0;
+}
+
+/// DOFs of the posture within a degree of a limit.
+std::vector<std::string> atLimits(const Model& m, const Eigen::VectorXd& q)
+{
+  std::vector<std::string> out;
+  for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
+    const Dof& d = m.dofs()[static_cast<size_t>(k)];
+    if (q[k] < d.lower + kDegToRad || q[k] > d.upper - kDegToRad)
+      out.push_back(d.name);
+  }
+  return out;
+}
+
+} // namespace
+
+// Within comfortable arm's length the arm and shoulder do the work and the trunk stays upright:
+// "the trunk participated in reaching primarily when the target could not be attained by arm and
+// scapular motion" (Kaminski, Bock & Gentile 1995, Exp Brain Res 106:457); seated reach to grasp
+// relies quasi exclusively on shoulder flexion and elbow extension (Sci Rep 2021,
+// doi:10.1038/s41598-021-02338-4). Targets at chest, waist and shoulder height in front of the
+// right shoulder, within 0.45 m of the feet (arm's length: 0.55 m plus the hand).
+TEST_CASE("easy reaches keep the trunk upright, the head level and no joint at a limit",
+          "[validation][postures]")
+{
+  const Model& m = male();
+  for (const Eigen::Vector3d goal : { Eigen::Vector3d(0.45, 1.30, 0.20),
+                                      Eigen::Vector3d(0.40, 1.00, 0.25),
+                                      Eigen::Vector3d(0.35, 1.55, 0.25),
+                                      Eigen::Vector3d(0.30, 1.20, 0.35) }) {
+    const Solved s = solveAt(m, "direct", "whole-body", goal);
+    CAPTURE(goal.transpose(), s.thoraxLean);
+    REQUIRE(s.r.reached);
+    for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
+      const std::string& n = m.dofs()[static_cast<size_t>(k)].name;
+      if (spineDof(n)) {
+        CAPTURE(n, s.deg(m, n));
+        CHECK(std::abs(s.deg(m, n)) < 3.0);
+      }
+    }
+    CHECK(s.thoraxLean < 5.0);
+    // The head is not tilted onto a shoulder (the gaze turns and bows the head, it does not
+    // roll it).
+    CHECK(std::abs(s.deg(m, "vc7_lateral_bending")) < 3.0);
+    const std::vector<std::string> limits = atLimits(m, s.q);
+    CAPTURE(limits);
+    CHECK(limits.empty());
+  }
+}
+
+// Beyond arm's length the trunk joins, more as the target moves away (Kaminski et al. 1995;
+// the functional-reach test: young adults reach 37-42 cm beyond arm's length with the feet
+// planted, Duncan et al. 1990, J Gerontol 45:M192), and nearby targets give nearby postures.
+// Up to 0.84 m in front at 1.30 m the CoM task keeps the CoM where quiet stance has it by moving
+// the hips back as the trunk leans (lean 35 degrees, pelvis 7 cm back at 0.84 m). From 0.86 m
+// on the posture family changes: the CoM reaches the front of the support polygon (a balance
+// edge is active), the pelvis stays over the feet and the arm rises instead (lean 26 degrees,
+// shoulder flexion 107). Documentation/Validation.md shows both.
+TEST_CASE("the trunk joins beyond arm's length, gradually", "[validation][postures]")
+{
+  const Model& m = male();
+  std::vector<double> lean;
+  Eigen::VectorXd previous;
+  double largestJump = 0;
+  std::string jumpDof;
+  for (double x = 0.30; x <= 0.841; x += 0.02) {
+    const Solved s = solveAt(m, "direct", "whole-body", { x, 1.30, 0.20 });
+    CAPTURE(x);
+    REQUIRE(s.r.reached);
+    lean.push_back(s.deg(m, "vl5_flexion") + s.deg(m, "vt10_flexion"));
+    if (previous.size() > 0)
+      for (int k = Model::kBaseDofs; k < m.numDofs(); ++k)
+        if (std::abs(s.q[k] - previous[k]) * kRadToDeg > largestJump) {
+          largestJump = std::abs(s.q[k] - previous[k]) * kRadToDeg;
+          jumpDof = m.dofs()[static_cast<size_t>(k)].name + " at x = " + std::to_string(x);
+        }
+    previous = s.q;
+  }
+  CAPTURE(lean, largestJump, jumpDof);
+  // Upright while the arm reaches (x up to 0.60 m: the grip 0.45 m in front of the shoulder).
+  for (size_t i = 0; i < lean.size() && 0.30 + 0.02 * static_cast<double>(i) <= 0.601; ++i)
+    CHECK(std::abs(lean[i]) < 3.0);
+  // Then a forward lean that grows with the distance ...
+  for (size_t i = 1; i < lean.size(); ++i)
+    CHECK(lean[i] >= lean[i - 1] - 1.0);
+  CHECK(lean.back() > 30.0);
+  // ... without jumps: 2 cm further never changes a joint by more than 12 degrees (the elbow's
+  // last 10 degrees of extension take the last 2 cm of the arm's length; a change of posture
+  // family moves joints by 25-90 degrees).
+  CHECK(largestJump < 12.0);
+}
+
+// Gaze: the eyes turn within the head by up to 30-45 degrees before the head moves (Guitton &
+// Volle 1987, J Neurophysiol 58:427; Freedman & Sparks 1997, J Neurophysiol 77:2328: no head
+// movement below about 20 degrees), and the neck does the rest: the gaze task is a 30-degree
+// cone on the neck and head, so looking at a target never bends the trunk.
+TEST_CASE("looking at the target uses the eyes and the neck, never the trunk",
+          "[validation][postures]")
+{
+  const Model& m = male();
+  // Arm chain: the trunk may not move at all; whole body: the gaze still leaves it alone for a
+  // target low in front (a hand 0.8 m below the eyes) where the old exact aim bent the lumbar
+  // spine to its limits.
+  for (const Eigen::Vector3d goal :
+       { Eigen::Vector3d(0.45, 1.30, 0.20), Eigen::Vector3d(0.40, 0.85, 0.25) }) {
+    const Solved s = solveAt(m, "direct", "whole-body", goal);
+    CAPTURE(goal.transpose(), s.r.gazeError * kRadToDeg);
+    REQUIRE(s.r.reached);
+    CHECK(s.r.gazeError * kRadToDeg < 0.5); // inside the cone
+    // (The low target's hand, not the gaze, bends and turns the trunk by about 3 degrees.)
+    CHECK(std::abs(s.deg(m, "vl5_lateral_bending")) < 5.0);
+    CHECK(std::abs(s.deg(m, "vt10_rotation")) < 5.0);
+  }
+  // A target straight ahead at eye level: inside the cone from the start, the head stays put.
+  const Solved ahead = solveAt(m, "direct", "whole-body", { 0.50, 1.55, 0.10 });
+  REQUIRE(ahead.r.reached);
+  CHECK(std::abs(ahead.deg(m, "vc7_flexion")) < 5.0);
+  CHECK(std::abs(ahead.deg(m, "skullbase_rotation")) < 10.0);
+}
+
+// Crouch flexes the legs (thesis Table 5-3): a floor target is reached in a squat, the knees
+// well flexed and the lower back near neutral, not in a stoop. Published squats: knee flexion
+// 149 degrees crouching with trunk rotation (Hyodo et al. 2017, Braz J Phys Ther 21:159), 157
+// with the heels up, hip flexion 95 +- 27 with the heels flat (Hemmerich et al. 2006, J Orthop
+// Res 24:770). The model's ankle stops at its 20-degree non-weight-bearing limit (AAOS), so its
+// knees stay below the published squat (Validation.md).
+TEST_CASE("crouch reaches the floor in a squat, not a stoop", "[validation][postures]")
+{
+  const Model& m = male();
+  for (const Eigen::Vector3d goal : { Eigen::Vector3d(0.40, 0.05, 0.20),
+                                      Eigen::Vector3d(0.30, 0.10, -0.20),
+                                      Eigen::Vector3d(0.40, 0.30, 0.25) }) {
+    const Solved s = solveAt(m, "crouch", "whole-body", goal);
+    CAPTURE(goal.transpose(), s.deg(m, "l_knee_flexion"), s.deg(m, "r_knee_flexion"),
+            s.deg(m, "vl5_flexion"), s.deg(m, "l_hip_flexion"), s.deg(m, "r_hip_flexion"));
+    REQUIRE(s.r.reached);
+    CHECK(s.deg(m, "l_knee_flexion") > 85.0);
+    CHECK(s.deg(m, "r_knee_flexion") > 85.0);
+    CHECK(s.deg(m, "vl5_flexion") < 20.0);
+    CHECK(std::abs(s.deg(m, "vl5_lateral_bending")) < 10.0);
+  }
+}
+
+// Seated keeps the body balanced on the seat and the feet with a limited recline: the 95th-
+// percentile man (ANSUR II: 1.87 m) no longer reaches 1.3 m behind the seat by tipping the
+// pelvis back 81 degrees; every seated answer keeps the CoM over the seat and feet and the
+// pelvis within 20 degrees of upright (strategy key range_deg).
+TEST_CASE("seated reach stays on the seat", "[validation][postures]")
+{
+  const Model m = buildDefaultHuman({ Sex::Male, 1.87, 98.0 });
+  const Solved behind = solveAt(m, "seated", "whole-body", { -1.33, 0.26, 0.0 });
+  CHECK_FALSE(behind.r.reached);
+  for (const Eigen::Vector3d goal : { Eigen::Vector3d(-1.33, 0.26, 0.0),
+                                      Eigen::Vector3d(-0.40, 0.90, 0.35),
+                                      Eigen::Vector3d(0.90, 0.80, 0.20),
+                                      Eigen::Vector3d(0.40, 0.20, 0.30),
+                                      Eigen::Vector3d(0.20, 1.60, 0.30) }) {
+    const Solved s = solveAt(m, "seated", "whole-body", goal);
+    CAPTURE(goal.transpose(), s.r.reached, s.deg(m, "r_hip_flexion"));
+    CHECK(s.r.comInSupport);
+    CHECK(s.deg(m, "r_hip_flexion") > 70.0 - 1e-6);
+    CHECK(s.deg(m, "l_hip_flexion") > 70.0 - 1e-6);
+  }
+}
+
+// A symmetric task gives a symmetric posture: the lifting scenario holds a box with both hands
+// in the sagittal plane. Before, it started with the head on the right shoulder.
+TEST_CASE("a symmetric task gives a symmetric posture", "[validation][postures]")
+{
+  const Model& m = male();
+  Scenario sc = readScenarioFile(std::string(FATIGUEIK_DATA_DIR) + "/Scenarios/lifting.json");
+  sc.options.duration = 1.0;
+  const SimulationResult r = runScenario(m, sc);
+  REQUIRE(r.initialReached);
+  const Eigen::VectorXd& q = r.frames.front().q;
+  auto deg = [&](const std::string& n) { return q[m.dofIndex(n)] * kRadToDeg; };
+  for (const char* n : { "base_obliquity", "base_yaw", "vl5_lateral_bending", "vl5_rotation",
+                         "vt10_lateral_bending", "vt10_rotation", "vc7_lateral_bending" }) {
+    CAPTURE(n, deg(n));
+    CHECK(std::abs(deg(n)) < 1.0);
+  }
+  // The arms mirror each other within a few degrees (the gaze aims at the right hand's goal,
+  // the only asymmetric task).
+  for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
+    const std::string& n = m.dofs()[static_cast<size_t>(k)].name;
+    if (n.rfind("r_", 0) != 0)
+      continue;
+    const std::string l = "l_" + n.substr(2);
+    // Mirror: flexions and elevations are equal, abductions and rotations are mirrored by the
+    // model's left-right convention, so the magnitudes are compared.
+    CAPTURE(n, deg(n), deg(l));
+    CHECK(std::abs(std::abs(deg(n)) - std::abs(deg(l))) < 5.0);
+  }
+}
