@@ -5,7 +5,9 @@
 // reference; Documentation/Validation.md has the tables and the pictures.
 #include "Body/DefaultHuman.h"
 #include "Common/Units.h"
+#include "Dynamics/Torques.h"
 #include "Fatigue/Simulation.h"
+#include "Reach/ReachHold.h"
 #include "IK/Strategy.h"
 #include "Kinematics/Kinematics.h"
 
@@ -248,4 +250,35 @@ TEST_CASE("a symmetric task gives a symmetric posture", "[validation][postures]"
     CAPTURE(n, deg(n), deg(l));
     CHECK(std::abs(std::abs(deg(n)) - std::abs(deg(l))) < 5.0);
   }
+}
+
+// Holding the hand where it already hangs changes nothing but the gaze: before, the hold bent
+// the trunk about 50 degrees and loaded the left hip extensors to 47 % (issue 13). The trunk and
+// legs keep the quiet stance (Woodhull et al. 1985), every half-joint stays under 10 % of its
+// strength (quiet stance, Validation.md), the neck bows to look down at the hand.
+TEST_CASE("holding the hand where it hangs keeps the quiet stance", "[validation][postures]")
+{
+  const Model& m = male();
+  const ReachSetup setup(m, loadStrategy("direct", FATIGUEIK_DATA_DIR), "whole-body", Hand::Right);
+  Data d(m);
+  const Eigen::VectorXd rest = setup.startPosture();
+  forwardKinematics(m, d, rest);
+  const Eigen::Vector3d hanging = sitePosition(m, d, setup.gripSite());
+  HoldOptions hold;
+  hold.hold = 60.0;
+  const std::vector<PointAnswer> a = holdFatigueAt(setup, { hanging }, hold, {}, 1);
+  REQUIRE(a[0].reached);
+  for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
+    const std::string& n = m.dofs()[static_cast<size_t>(k)].name;
+    if (n.rfind("vc7_", 0) == 0 || n.rfind("skullbase_", 0) == 0)
+      continue; // the gaze
+    CAPTURE(n, a[0].posture[k] * kRadToDeg, rest[k] * kRadToDeg);
+    CHECK(std::abs(a[0].posture[k] - rest[k]) * kRadToDeg < 6.0);
+    if (spineDof(n) || n.find("hip_") != std::string::npos || n.find("knee_") != std::string::npos)
+      CHECK(std::abs(a[0].posture[k] - rest[k]) * kRadToDeg < 1.0);
+  }
+  const PassiveTorques passive(m);
+  const JointLoads jl =
+    jointLoads(m, passive, a[0].posture, LoadCase{ setup.contactSegments(), {} }, d);
+  CHECK(jl.targetLoad.maxCoeff() < 0.10);
 }
