@@ -43,6 +43,19 @@ struct LinearConstraint
   bool equality = false;
 };
 
+/// Self-collision: two segments' volumes kept apart (IKProblem::clearances). Each volume is
+/// its axis (in the segment's frame) with an equivalent radius (Kinematics/BodyVolume.h);
+/// re-linearized at every iteration, the axes' closest points stay radiusA + radiusB apart
+/// (once closer than that, at the start posture say, they may not come closer).
+struct Clearance
+{
+  int segmentA = -1, segmentB = -1;
+  Eigen::Vector3d a0 = Eigen::Vector3d::Zero(), a1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b0 = Eigen::Vector3d::Zero(), b1 = Eigen::Vector3d::Zero();
+  double radiusA = 0.0, radiusB = 0.0;
+  double activation = 0.05; ///< m: a row only when the surfaces are closer than this
+};
+
 /// Tuning of the IK solver: damping, step limits, stopping rules (see Documentation/Method.md).
 struct SolverOptions
 {
@@ -143,6 +156,8 @@ struct IKProblem
   /// posture task weighs its DOF k's error by w_k (a joint-displacement objective, as in
   /// Santos). The hard constraints hold as before.
   Eigen::VectorXd dofWeights;
+  /// Self-collision pairs (hard inequalities, above every task).
+  std::vector<Clearance> clearances;
 };
 
 /// A task's state at the end of a solve.

@@ -85,6 +85,7 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
                "balance_margin_m",
                "joint_weights",
                "range_deg",
+               "clearance",
                "chains",
                "tasks",
                "notes" });
@@ -146,6 +147,15 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
       if (!(lo < hi) || std::abs(lo) > 360 || std::abs(hi) > 360)
         r.fail(w, "expected lower < upper, within 360 degrees");
       s.rangeDeg[pat] = { lo, hi };
+    }
+  }
+  if (r.has(doc, "clearance")) {
+    const json& a = r.array(doc, "", "clearance");
+    for (size_t i = 0; i < a.size(); ++i) {
+      const std::string w = "/clearance/" + std::to_string(i);
+      if (!a[i].is_array() || a[i].size() != 2 || !a[i][0].is_string() || !a[i][1].is_string())
+        r.fail(w, "expected [segment pattern, segment pattern]");
+      s.clearance.emplace_back(a[i][0].get<std::string>(), a[i][1].get<std::string>());
     }
   }
   s.balanceMargin = r.optNumber(doc, "", "balance_margin_m", 0.02);
@@ -474,6 +484,30 @@ ReachSetup::ReachSetup(const Model& model,
     }
   }
 
+  // Self-collision pairs: every matching pair of segments with a volume.
+  for (const auto& [patA, patB] : strategy.clearance) {
+    bool anyA = false, anyB = false;
+    for (int a = 0; a < model.numSegments(); ++a) {
+      if (!matchPattern(substitute(patA, hand), model.segments()[static_cast<size_t>(a)].name))
+        continue;
+      anyA = true;
+      for (int b = 0; b < model.numSegments(); ++b) {
+        if (b == a ||
+            !matchPattern(substitute(patB, hand), model.segments()[static_cast<size_t>(b)].name))
+          continue;
+        anyB = true;
+        Clearance cl;
+        cl.segmentA = a;
+        cl.segmentB = b;
+        if (segmentAxis(model, a, cl.a0, cl.a1, cl.radiusA) &&
+            segmentAxis(model, b, cl.b0, cl.b1, cl.radiusB))
+          clearances_.push_back(cl);
+      }
+    }
+    if (!anyA || !anyB)
+      throw Error(where + ": clearance pair '" + patA + "', '" + patB + "' matches no segment");
+  }
+
   // Tasks.
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const auto& p : polygon_)
@@ -581,6 +615,7 @@ IKProblem ReachSetup::problem(const Eigen::Vector3d& goal) const
   p.balanceMargin = strategy_.balanceMargin;
   p.dofWeights = weights_;
   p.constraints.insert(p.constraints.end(), ranges_.begin(), ranges_.end());
+  p.clearances = clearances_;
   return p;
 }
 

@@ -56,6 +56,9 @@ struct Strategy
   /// hard inequalities beside the model's limits: the trunk recline of an unsupported seated
   /// person, say. Only the chain's DOFs are bound.
   std::map<std::string, std::pair<double, double>> rangeDeg;
+  /// Self-collision pairs: segment name patterns whose volumes are kept apart (the reaching
+  /// forearm against the trunk and the thighs, say; IKProblem::clearances).
+  std::vector<std::pair<std::string, std::string>> clearance;
   std::map<std::string, std::vector<std::string>> chains; ///< chain -> DOF name patterns
   std::vector<StrategyTask> tasks;
   std::string source; ///< file it came from
@@ -122,6 +125,7 @@ private:
   std::vector<int> goalTasks_;
   Eigen::VectorXd weights_; ///< per model DOF (empty: no joint weights)
   std::vector<LinearConstraint> ranges_; ///< the strategy's narrowed ranges, as inequalities
+  std::vector<Clearance> clearances_;    ///< the strategy's self-collision pairs
 };
 
 /// The answer of a reach query.

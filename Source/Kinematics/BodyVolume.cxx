@@ -191,6 +191,54 @@ double capsuleRadius(const Model& model, int segment)
   return std::sqrt(0.25 * (l.ua + l.ub) * (l.wa + l.wb));
 }
 
+bool segmentAxis(const Model& model, int segment, Eigen::Vector3d& a, Eigen::Vector3d& b, double& radius)
+{
+  const Local l = localVolume(model, segment);
+  if (!l.valid)
+    return false;
+  a = l.a;
+  b = l.b;
+  radius = std::sqrt(0.25 * (l.ua + l.ub) * (l.wa + l.wb));
+  return true;
+}
+
+double closestPoints(const Eigen::Vector3d& a0,
+                     const Eigen::Vector3d& a1,
+                     const Eigen::Vector3d& b0,
+                     const Eigen::Vector3d& b1,
+                     Eigen::Vector3d& pa,
+                     Eigen::Vector3d& pb)
+{
+  const Eigen::Vector3d d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double eps = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= eps && e <= eps) {
+    s = t = 0.0;
+  } else if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), den = a * e - b * b;
+      s = den > eps ? std::clamp((b * f - c * e) / den, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  pa = a0 + s * d1;
+  pb = b0 + t * d2;
+  return (pa - pb).norm();
+}
+
 std::vector<Capsule> bodyCapsules(const Model& model, const Data& data)
 {
   std::vector<Capsule> out;

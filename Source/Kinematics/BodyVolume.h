@@ -34,6 +34,17 @@ struct Capsule
 /// Equivalent radius (m) of a segment's volume at mid-length; 0 for a segment without volume.
 double capsuleRadius(const Model& model, int segment);
 
+/// A segment's volume axis in the segment's own frame (a, b) and its equivalent radius;
+/// false for a segment without volume.
+bool segmentAxis(const Model& model, int segment, Eigen::Vector3d& a, Eigen::Vector3d& b, double& radius);
+/// The closest points pa on [a0, a1] and pb on [b0, b1] (Ericson, Real-Time Collision
+/// Detection, 5.1.9); returns |pa - pb|.
+double closestPoints(const Eigen::Vector3d& a0,
+                     const Eigen::Vector3d& a1,
+                     const Eigen::Vector3d& b0,
+                     const Eigen::Vector3d& b1,
+                     Eigen::Vector3d& pa,
+                     Eigen::Vector3d& pb);
 /// The volume of every segment that has one, at the posture of the last FK of `data`.
 std::vector<Capsule> bodyCapsules(const Model& model, const Data& data);
 

@@ -1,5 +1,7 @@
 #include "IK/detail/ConstraintRows.h"
 
+#include "Kinematics/BodyVolume.h"
+
 #include <algorithm>
 
 namespace fik {
@@ -137,6 +139,26 @@ void linearizeConstraints(const Model& model,
       rows.push_back(std::move(row));
     }
   }
+  for (size_t i = 0; i < pb.clearances.size(); ++i) {
+    const Clearance& cl = pb.clearances[i];
+    const Eigen::Isometry3d& TA = data.pose[static_cast<size_t>(cl.segmentA)];
+    const Eigen::Isometry3d& TB = data.pose[static_cast<size_t>(cl.segmentB)];
+    Eigen::Vector3d pa, pbt;
+    const double d = closestPoints(TA * cl.a0, TA * cl.a1, TB * cl.b0, TB * cl.b1, pa, pbt);
+    const double minimum = cl.radiusA + cl.radiusB;
+    if (d > minimum + cl.activation || d < 1e-9)
+      continue;
+    const Eigen::Vector3d n = (pa - pbt) / d;
+    Eigen::MatrixXd Ja, Jb;
+    pointJacobian(model, data, cl.segmentA, pa, act, Ja);
+    pointJacobian(model, data, cl.segmentB, pbt, act, Jb);
+    // d + n (Ja - Jb) dq >= min(minimum, d): -n (Ja - Jb) dq <= d - min(minimum, d).
+    Row row{ -(n.transpose() * (Ja - Jb)), d - std::min(minimum, d), false, Row::Clearance,
+             static_cast<int>(i) };
+    if (row.c.squaredNorm() < 1e-20)
+      continue; // the chain moves neither
+    rows.push_back(std::move(row));
+  }
 
   for (Row& row : rows)
     if (row.bound < 0)
@@ -168,6 +190,11 @@ std::string constraintName(const Model& model, const IKProblem& pb, int kind, in
       return "support " + model.segments()[static_cast<size_t>(index)].name;
     case Row::Balance:
       return "balance edge " + std::to_string(index);
+    case Row::Clearance: {
+      const Clearance& cl = pb.clearances[static_cast<size_t>(index)];
+      return "clearance " + model.segments()[static_cast<size_t>(cl.segmentA)].name + " / " +
+             model.segments()[static_cast<size_t>(cl.segmentB)].name;
+    }
   }
   return "?";
 }

@@ -27,7 +27,8 @@ struct Row
     Upper,
     Lower,
     Support,
-    Balance
+    Balance,
+    Clearance
   } kind;            ///< what the row stands for
   int index;         ///< which one of its kind (see Kind)
   int bound = -1;    ///< a joint-limit row: c = sign * e_bound
