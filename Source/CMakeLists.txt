@@ -17,6 +17,7 @@ add_library(FatigueIKCore
   IK/detail/NullSpace.cxx
   IK/detail/StepLimits.cxx
   IK/Strategy.cxx
+  IK/ShoulderRhythm.cxx
   Fatigue/ThreeCompartment.cxx
   Dynamics/Torques.cxx
   Fatigue/Hold.cxx

@@ -5,6 +5,7 @@
 #include "Common/Files.h"
 #include "Common/JsonReader.h"
 #include "Common/Units.h"
+#include "IK/ShoulderRhythm.h"
 #include "Kinematics/BodyVolume.h"
 
 #include <algorithm>
@@ -86,6 +87,7 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
                "joint_weights",
                "range_deg",
                "chains",
+               "shoulder_girdle",
                "tasks",
                "notes" });
   Strategy s;
@@ -174,6 +176,22 @@ Strategy readStrategyString(const std::string& text, const std::string& origin)
       } else {
         s.chains[it.key()].push_back(pat);
       }
+    }
+  }
+  if (r.has(doc, "shoulder_girdle")) {
+    const json& g = r.object(doc, "", "shoulder_girdle");
+    for (auto it = g.begin(); it != g.end(); ++it) {
+      const std::string w = "/shoulder_girdle/" + it.key();
+      if (s.chains.find(it.key()) == s.chains.end())
+        r.fail(w, "unknown chain '" + it.key() + "'");
+      if (!it->is_string())
+        r.fail(w, "expected \"free\", \"rhythm\" or \"band\"");
+      try {
+        parseGirdleMode(it->get<std::string>());
+      } catch (const Error& e) {
+        r.fail(w, e.what());
+      }
+      s.shoulderGirdle[it.key()] = it->get<std::string>();
     }
   }
   const json& tasks = r.array(doc, "", "tasks");
@@ -341,6 +359,11 @@ ReachSetup::ReachSetup(const Model& model,
   if (active_.empty())
     throw Error("chain '" + chain + "' of " + where + " matches no DOF of model '" + model.name() +
                 "'");
+
+  // The shoulder girdle: its rhythm, band and envelope as hard constraints.
+  const auto girdle = strategy.shoulderGirdle.find(chain);
+  if (girdle != strategy.shoulderGirdle.end())
+    constraints_ = shoulderGirdleConstraints(model, active_, parseGirdleMode(girdle->second));
 
   // Start posture.
   start_ = model.restPosture();
@@ -576,6 +599,7 @@ IKProblem ReachSetup::problem(const Eigen::Vector3d& goal) const
   p.tasks = tasks_;
   for (int i : goalTasks_)
     p.tasks[static_cast<size_t>(i)].target = goal;
+  p.constraints = constraints_;
   p.supports = supports_;
   p.supportPolygon = polygon_;
   p.balanceMargin = strategy_.balanceMargin;

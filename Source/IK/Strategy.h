@@ -57,6 +57,9 @@ struct Strategy
   /// person, say. Only the chain's DOFs are bound.
   std::map<std::string, std::pair<double, double>> rangeDeg;
   std::map<std::string, std::vector<std::string>> chains; ///< chain -> DOF name patterns
+  /// chain -> how its shoulder girdle moves: "rhythm", "band" or "free" (absent: free);
+  /// IK/ShoulderRhythm.h.
+  std::map<std::string, std::string> shoulderGirdle;
   std::vector<StrategyTask> tasks;
   std::string source; ///< file it came from
 
@@ -118,6 +121,7 @@ private:
   int grip_ = -1;
   std::vector<Eigen::Vector2d> polygon_;
   std::vector<std::pair<int, Eigen::Isometry3d>> supports_;
+  std::vector<LinearConstraint> constraints_; ///< the shoulder girdle's (IK/ShoulderRhythm.h)
   std::vector<Task> tasks_; ///< resolved, goal-free
   std::vector<int> goalTasks_;
   Eigen::VectorXd weights_; ///< per model DOF (empty: no joint weights)

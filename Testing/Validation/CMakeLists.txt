@@ -4,6 +4,7 @@ include(Catch)
 add_executable(fatigueik_validation_tests
   TestConsistency.cxx
   TestLoads.cxx
+  TestShoulder.cxx
 )
 target_link_libraries(fatigueik_validation_tests PRIVATE FatigueIK::Core Catch2::Catch2WithMain)
 target_compile_options(fatigueik_validation_tests PRIVATE ${FATIGUEIK_WARNINGS})

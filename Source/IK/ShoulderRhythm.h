@@ -1,0 +1,80 @@
+// FatigueIK: the shoulder complex as hard constraints of the IK (issue 13, item 3).
+//
+// The model has no separate scapula: its sternoclavicular DOFs carry the clavicle link from
+// the sternoclavicular joint to the glenohumeral joint centre, so they stand for the shoulder
+// girdle as the clavicle moves it: `sternoclavicular_elevation` is clavicle elevation (it
+// raises the glenohumeral centre), `sternoclavicular_protraction` is clavicle protraction (it
+// moves the centre forward; negative: retraction). The scapula's own rotations (upward
+// rotation, tilt), which turn the glenoid with the humerus, are part of the `shoulder` DOFs,
+// which therefore act as scapulohumeral (humerus relative to the clavicle link) and keep the
+// thorax-referenced clinical ranges (AAOS) because the girdle turns the link only a little.
+//
+// The rhythm (Ludewig et al. 2009, J Bone Joint Surg Am 91:378, transcortical pins, slopes
+// over 30-120 deg of humerothoracic elevation) makes the clavicle a linear function of the
+// humeral elevation, with the shoulder's flexion angle standing for the elevation in the
+// sagittal plane and its abduction angle for the elevation in the frontal plane:
+//
+//     elevation  = eF * flexion + eA / (1 - eA) * abduction
+//     protraction = -(rF * flexion + rA * abduction)
+//
+// (the abduction slope is divided by 1 - eA because clavicle elevation and shoulder abduction
+// turn about the same axis: their sum is the frontal-plane humerothoracic elevation). The
+// constraints are linear in q, so the solver takes them as they are (Solver.h,
+// LinearConstraint). Documentation/Method.md §"Shoulder complex" gives the sources, the
+// choices and the limits of this form.
+#pragma once
+
+#include "IK/Solver.h"
+
+#include <string>
+#include <vector>
+
+namespace fik {
+
+/// How a chain treats the shoulder girdle (the strategy file's "shoulder_girdle" key).
+enum class GirdleMode
+{
+  Free,   ///< the sternoclavicular DOFs move within their joint limits only (no coupling)
+  Rhythm, ///< the girdle follows the rhythm exactly (equalities): the thesis' arm chain
+  Band    ///< the girdle may move within a band around the rhythm (inequalities)
+};
+GirdleMode parseGirdleMode(const std::string& s); ///< "free", "rhythm", "band"; throws
+std::string toString(GirdleMode m);
+
+/// Slopes of the rhythm (degrees of clavicle motion per degree of humeral elevation), the
+/// band's half-widths (degrees) and the humerothoracic envelope.
+struct ShoulderRhythm
+{
+  /// Ludewig et al. (2009), least-squares slopes over 30-120 deg of humerothoracic elevation
+  /// of the authors' mean curves (sagittal "flexion" / frontal "abduction" planes).
+  double elevationPerFlexion = 0.054;
+  double elevationPerAbduction = 0.058;
+  double retractionPerFlexion = 0.101;
+  double retractionPerAbduction = 0.134;
+  /// Band: two inter-subject standard deviations of the relaxed clavicle angles (Ludewig et
+  /// al. 2009, Table I: elevation 5.9 deg SE 1, retraction 19.2 deg SE 2, n = 11; SD = SE
+  /// sqrt(n)): 95 % of people's girdle at a given humeral elevation.
+  double bandElevationDeg = 6.6;
+  double bandProtractionDeg = 13.3;
+  /// Horizontal abduction behind the frontal plane, at 90 deg of flexion, is abduction - 90
+  /// plus the girdle's retraction: abduction + flexion / 2 - protraction <= 170 deg keeps it
+  /// within 35 deg there and within 45 deg (ACSM: horizontal abduction 30-45 deg) at the
+  /// flexions around it, where the linear form lets the arm further back. 0 disables.
+  double envelopeAbductionDeg = 170.0;
+  double envelopeFlexionFactor = 0.5;
+};
+
+/// The hard constraints of the shoulder girdle for the DOFs of a chain: for each side whose
+/// sternoclavicular and shoulder flexion/abduction DOFs are all active, the rhythm (Rhythm:
+/// two equalities) or the band around it (Band: four inequalities), and the humerothoracic
+/// envelope (one inequality). Free: none. Named "<side>_shoulder_rhythm_elevation", ...
+std::vector<LinearConstraint> shoulderGirdleConstraints(const Model& model,
+                                                        const std::vector<int>& activeDofs,
+                                                        GirdleMode mode,
+                                                        const ShoulderRhythm& rhythm = {});
+
+/// The rhythm's clavicle angles (rad) for shoulder flexion and abduction (rad).
+double rhythmElevation(const ShoulderRhythm& r, double flexion, double abduction);
+double rhythmProtraction(const ShoulderRhythm& r, double flexion, double abduction);
+
+} // namespace fik

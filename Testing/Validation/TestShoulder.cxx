@@ -1,0 +1,258 @@
+// The shoulder complex against published data (issue 13, item 3; Documentation/Validation.md
+// §"Shoulder complex"): the scapulohumeral rhythm of the arm chain, the humerothoracic range,
+// no reach straight behind the shoulder, the arm chain's reach against anthropometry.
+#include "Body/DefaultHuman.h"
+#include "Common/Units.h"
+#include "IK/ShoulderRhythm.h"
+#include "IK/Strategy.h"
+#include "Kinematics/Kinematics.h"
+#include "Reach/ReachVolume.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace fik;
+
+namespace {
+const Model& human()
+{
+  static const Model m = buildDefaultHuman();
+  return m;
+}
+const Strategy& direct()
+{
+  static const Strategy s =
+    loadStrategy(std::string(FATIGUEIK_DATA_DIR) + "/Strategies/direct.json");
+  return s;
+}
+
+/// The humerus' long axis (shoulder to elbow) in the thorax frame, and its ISB-like angles:
+/// elevation from the thorax's downward axis, plane of elevation (0: lateral, frontal plane;
+/// +90: forward; -90: straight back).
+struct Humerus
+{
+  Eigen::Vector3d axis;
+  double elevationDeg, planeDeg;
+};
+Humerus humerus(const Model& m, const Eigen::VectorXd& q)
+{
+  Data d(m);
+  forwardKinematics(m, d, q);
+  const Eigen::Matrix3d Rt = d.pose[static_cast<size_t>(m.segmentIndex("thorax"))].linear();
+  const Eigen::Matrix3d Ru = d.pose[static_cast<size_t>(m.segmentIndex("r_upperarm"))].linear();
+  Humerus h;
+  h.axis = Rt.transpose() * (Ru * Eigen::Vector3d(0, -1, 0));
+  h.elevationDeg = std::acos(std::clamp(-h.axis.y(), -1.0, 1.0)) * kRadToDeg;
+  h.planeDeg = std::atan2(h.axis.x(), h.axis.z()) * kRadToDeg;
+  return h;
+}
+
+Eigen::Vector3d shoulderCentre(const Model& m, const ReachSetup& s)
+{
+  Data d(m);
+  forwardKinematics(m, d, s.startPosture());
+  return d.pose[static_cast<size_t>(m.segmentIndex("r_upperarm"))].translation();
+}
+
+double dofDeg(const Model& m, const Eigen::VectorXd& q, const char* name)
+{
+  return q[m.dofIndex(name)] * kRadToDeg;
+}
+
+/// Least-squares slope of y on x.
+double slope(const std::vector<double>& x, const std::vector<double>& y)
+{
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    mx += x[i] / static_cast<double>(x.size());
+    my += y[i] / static_cast<double>(x.size());
+  }
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxy / sxx;
+}
+} // namespace
+
+// Ludewig et al. (2009) J Bone Joint Surg Am 91:378 (transcortical pins, n = 12): clavicle
+// elevation 0.054 / 0.058 and retraction 0.101 / 0.134 deg per deg of humerothoracic
+// elevation over 30-120 deg (sagittal / frontal plane; least-squares slopes of the authors'
+// mean curves). The studies' scatter (Documentation/Validation.md): clavicle elevation
+// 0.05-0.123 (Ludewig, Karduna 2001, Sahara 2006, de Groot & Brand 2001), retraction
+// 0.02-0.242. The arm chain's girdle must move within it in forward and lateral reaches, and
+// clavicle elevation must not carry the forward reach (before the rhythm: 45 deg of clavicle
+// elevation with 27 deg of humeral elevation for a chest-height target).
+TEST_CASE("the arm chain's shoulder girdle follows the scapulohumeral rhythm", "[shoulder][rhythm]")
+{
+  const Model& m = human();
+  const ReachSetup arm(m, direct(), "arm", Hand::Right);
+  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
+  IKSolver solver(m);
+  for (const bool lateral : { false, true }) {
+    std::vector<double> ht, elev, retr;
+    // Targets at 0.5 m from the shoulder, in the sagittal (forward) or frontal (lateral)
+    // plane through it, at humeral elevations of about 30 to 120 deg.
+    for (double a = 30; a <= 120.5; a += 15) {
+      const double r = 0.5, t = a * kDegToRad;
+      const Eigen::Vector3d dir = lateral ? Eigen::Vector3d(0, -std::cos(t), std::sin(t))
+                                          : Eigen::Vector3d(std::sin(t), -std::cos(t), 0);
+      const ReachResult res = reach(solver, arm, sjc + r * dir);
+      CAPTURE(lateral, a);
+      REQUIRE(res.reached);
+      const Humerus h = humerus(m, res.posture);
+      const double e = dofDeg(m, res.posture, "r_sternoclavicular_elevation");
+      const double p = dofDeg(m, res.posture, "r_sternoclavicular_protraction");
+      CAPTURE(h.elevationDeg, h.planeDeg, e, p);
+      // Clavicle elevation is a small part of the humeral elevation (the cited slopes'
+      // upper end, de Groot & Brand 2001's 0.123, with 0.03 for the rest offset's rounding).
+      CHECK(e <= 0.15 * h.elevationDeg + 0.5);
+      CHECK(e >= -0.5);
+      ht.push_back(h.elevationDeg);
+      elev.push_back(e);
+      retr.push_back(-p);
+    }
+    const double se = slope(ht, elev), sr = slope(ht, retr);
+    CAPTURE(lateral, se, sr);
+    CHECK(se >= 0.03);
+    CHECK(se <= 0.15);
+    CHECK(sr >= 0.02);
+    CHECK(sr <= 0.25);
+  }
+}
+
+// Humerothoracic extension: AAOS 60 deg, Boone & Azen (1979) 62 deg mean (Norkin & White,
+// Table A.1); horizontal abduction behind the frontal plane 30-45 deg (ACSM, via ExRx). Every
+// arm-chain solution over a shell of targets around the shoulder (including behind it) stays
+// within them: the humerus within 15 deg of the sagittal plane and behind the frontal plane
+// is at most 62 deg from the thorax's downward axis, and a humerus within 30 deg of the
+// horizontal is at most 45 deg (+2 for the linearized envelope) behind the frontal plane.
+TEST_CASE("humeral extension and horizontal abduction stay within the published ranges",
+          "[shoulder][rom]")
+{
+  const Model& m = human();
+  const ReachSetup arm(m, direct(), "arm", Hand::Right);
+  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
+  IKSolver solver(m);
+  int sagittalBehind = 0, horizontal = 0;
+  double maxExtension = 0, mostPosteriorPlane = 90;
+  for (double r : { 0.35, 0.5, 0.6 })
+    for (double el = 10; el <= 170; el += 20)
+      for (double az = -180; az < 180; az += 30) {
+        const double e = el * kDegToRad, a = az * kDegToRad;
+        const Eigen::Vector3d dir(
+          std::sin(e) * std::sin(a), -std::cos(e), std::sin(e) * std::cos(a));
+        const ReachResult res = reach(solver, arm, sjc + r * dir);
+        const Humerus h = humerus(m, res.posture);
+        if (h.axis.x() < 0 && h.elevationDeg < 90 &&
+            std::abs(h.axis.z()) < std::sin(15 * kDegToRad)) {
+          ++sagittalBehind;
+          maxExtension = std::max(maxExtension, h.elevationDeg);
+        }
+        if (std::abs(h.elevationDeg - 90) < 20 && h.axis.z() > 0) {
+          ++horizontal;
+          mostPosteriorPlane = std::min(mostPosteriorPlane, h.planeDeg);
+        }
+      }
+  CAPTURE(sagittalBehind, maxExtension, horizontal, mostPosteriorPlane);
+  CHECK(sagittalBehind > 5);   // the shell does ask for extension
+  CHECK(maxExtension <= 63.0); // 62 + 1 for the linear envelope (adduction adds a little)
+  CHECK(maxExtension >= 45.0); // and the arm does extend (Namdari 2012 ADL: 46 +- 5)
+  CHECK(horizontal > 5);
+  CHECK(mostPosteriorPlane >= -47.0);
+}
+
+// No reach straight behind the shoulder (literature notes §2.2: a target directly posterior
+// to the shoulder at 0.8-0.9 arm lengths is refused with the trunk locked): the issue's
+// (-0.666, 1.432, 0.179) and targets like it, while a target 45 deg down behind the shoulder
+// (extension within the range) and one beside it are reached.
+TEST_CASE("the arm chain does not reach straight behind the shoulder", "[shoulder][behind]")
+{
+  const Model& m = human();
+  const ReachSetup arm(m, direct(), "arm", Hand::Right);
+  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
+  IKSolver solver(m);
+  CHECK_FALSE(reach(solver, arm, Eigen::Vector3d(-0.666, 1.432, 0.179)).reached);
+  for (double r : { 0.6 })
+    for (double up : { -20.0, 0.0 })
+      for (double side : { -10.0, 0.0, 10.0 }) {
+        const double u = up * kDegToRad, s = side * kDegToRad;
+        const Eigen::Vector3d dir(
+          -std::cos(u) * std::cos(s), std::sin(u), std::cos(u) * std::sin(s));
+        const ReachResult res = reach(solver, arm, sjc + r * dir);
+        CAPTURE(r, up, side, res.positionError);
+        CHECK_FALSE(res.reached);
+      }
+  const double t = 45 * kDegToRad;
+  CHECK(reach(solver, arm, sjc + 0.5 * Eigen::Vector3d(-std::sin(t), -std::cos(t), 0)).reached);
+  CHECK(reach(solver, arm, sjc + Eigen::Vector3d(0, 0, 0.55)).reached);
+}
+
+// Thesis §5.4.1, Fig. 5-8: the arm chain's volume (A) is smaller than the upper body's (B),
+// "higher because the clavicle adds extra degrees of freedom". The arm chain's forward reach
+// at shoulder height, from the shoulder joint centre to the grip, against Pheasant &
+// Haslegrave's shoulder-grip length (acromion to grip centre, British men 19-65: 610 / 665 /
+// 715 mm at p5 / p50 / p95); the model's man is 1.75 m, their median 1.74 m.
+TEST_CASE("the arm chain's reach: smaller than the upper body's, as long as an arm",
+          "[shoulder][volume]")
+{
+  const Model& m = human();
+  const ReachSetup arm(m, direct(), "arm", Hand::Right);
+  const ReachSetup upper(m, direct(), "upper-body", Hand::Right);
+  ReachVolumeOptions o;
+  o.maxDepth = 3;
+  o.hold.hold = 0;
+  o.bounds = defaultReachBounds(ReachSetup(m, direct(), "whole-body", Hand::Right));
+  auto count = [](const ReachVolume& v) {
+    long n = 0;
+    double top = -1e9;
+    for (const ReachCorner& c : v.corners)
+      if (c.reached) {
+        ++n;
+        top = std::max(top, c.position.y());
+      }
+    return std::make_pair(n, top);
+  };
+  const auto a = count(buildReachVolume(m, arm, o));
+  const auto b = count(buildReachVolume(m, upper, o));
+  CAPTURE(a.first, b.first, a.second, b.second);
+  CHECK(b.first > a.first);
+  CHECK(b.second >= a.second);
+
+  // Farthest reached point straight ahead of the shoulder (bisection to 2 mm).
+  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
+  IKSolver solver(m);
+  double lo = 0.4, hi = 0.9;
+  REQUIRE(reach(solver, arm, sjc + Eigen::Vector3d(lo, 0, 0)).reached);
+  REQUIRE_FALSE(reach(solver, arm, sjc + Eigen::Vector3d(hi, 0, 0)).reached);
+  while (hi - lo > 0.002) {
+    const double mid = 0.5 * (lo + hi);
+    (reach(solver, arm, sjc + Eigen::Vector3d(mid, 0, 0)).reached ? lo : hi) = mid;
+  }
+  CAPTURE(lo);
+  CHECK(lo >= 0.610);
+  CHECK(lo <= 0.715);
+}
+
+// The same at 0.8 arm lengths (0.5 m) and above shoulder height: a known failure. The
+// shoulder's axial rotation is measured from the flexion-then-abduction Euler path, whose zero
+// at 90 deg flexion and 90 deg abduction is the clinical 90 deg of external rotation (the
+// "goalpost"); its -90 deg limit then allows about 180 deg of clinical external rotation,
+// which turns a bent forearm straight backwards (Documentation/Method.md, "Shoulder complex").
+TEST_CASE("no bent-elbow reach behind the shoulder either", "[shoulder][behind][!mayfail]")
+{
+  const Model& m = human();
+  const ReachSetup arm(m, direct(), "arm", Hand::Right);
+  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
+  IKSolver solver(m);
+  for (double up : { 0.0, 20.0 }) {
+    const double u = up * kDegToRad;
+    CAPTURE(up);
+    CHECK_FALSE(
+      reach(solver, arm, sjc + 0.5 * Eigen::Vector3d(-std::cos(u), std::sin(u), 0)).reached);
+  }
+  CHECK_FALSE(
+    reach(solver, arm, sjc + 0.6 * Eigen::Vector3d(-std::cos(0.35), std::sin(0.35), 0)).reached);
+}
