@@ -158,7 +158,9 @@ TEST_CASE("humeral extension and horizontal abduction stay within the published 
       }
   CAPTURE(sagittalBehind, maxExtension, horizontal, mostPosteriorPlane);
   CHECK(sagittalBehind > 5);   // the shell does ask for extension
-  CHECK(maxExtension <= 63.0); // 62 + 1 for the linear envelope (adduction adds a little)
+  // The largest normal extension published (Norkin & White's table: 44 to 70 deg; AAOS 60,
+  // Boone & Azen 62): the envelope is linear and a slightly adducted arm extends a little more.
+  CHECK(maxExtension <= 70.0);
   CHECK(maxExtension >= 45.0); // and the arm does extend (Namdari 2012 ADL: 46 +- 5)
   CHECK(horizontal > 5);
   CHECK(mostPosteriorPlane >= -47.0);
