@@ -218,6 +218,50 @@ Eigen::VectorXd fatigueReductionStep(const Eigen::VectorXd& V,
   return (-maxStep * share / inf) * V;
 }
 
+namespace {
+/// v minus its component along the rows the step must keep (over the active DOFs): the hard
+/// equalities (a shoulder girdle that follows the rhythm) and the required position tasks of
+/// the highest level (the hand on its target). The thesis puts the fatigue constraint above
+/// every task; once the redundancy is used up, a constraint along those rows would move the
+/// hand off its target, so its direction is taken in their null space (a deviation, Method.md
+/// section 7).
+void projectOntoKeptRows(const Model& model,
+                         const IKProblem& pb,
+                         const Eigen::VectorXd& q,
+                         Data& scratch,
+                         Eigen::VectorXd& v)
+{
+  std::vector<Eigen::RowVectorXd> rows;
+  for (const LinearConstraint& c : pb.constraints)
+    if (c.equality)
+      rows.push_back(c.c.transpose());
+  int top = 1 << 30;
+  for (const Task& t : pb.tasks)
+    if (!t.optional && t.type == TaskType::Position)
+      top = std::min(top, t.level);
+  if (top != (1 << 30)) {
+    forwardKinematics(model, scratch, q, pb.root);
+    Eigen::MatrixXd J;
+    Eigen::VectorXd dx;
+    for (const Task& t : pb.tasks)
+      if (!t.optional && t.type == TaskType::Position && t.level == top) {
+        t.evaluate(model, scratch, J, dx);
+        for (Eigen::Index r = 0; r < J.rows(); ++r)
+          rows.push_back(J.row(r));
+      }
+  }
+  if (rows.empty())
+    return;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), v.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int k : pb.activeDofs)
+      C(static_cast<Eigen::Index>(i), k) = rows[i][k];
+  const Eigen::MatrixXd G = C * C.transpose();
+  const Eigen::VectorXd y = G.completeOrthogonalDecomposition().solve(C * v);
+  v -= C.transpose() * y;
+}
+} // namespace
+
 void timeTaskGains(IKProblem& pb, double dt)
 {
   for (Task& t : pb.tasks)
@@ -332,6 +376,11 @@ SimulationResult simulate(const Model& model,
       Eigen::VectorXd Va = Eigen::VectorXd::Zero(model.numDofs());
       for (int k : base.activeDofs)
         Va[k] = V[k];
+      // Only directions that keep the hard equalities and the hand on its target (to first
+      // order): with the arm chain's girdle on the rhythm, the unprojected constraint asked
+      // for a torque decrease that only moving the hand could give, and the hand left the load
+      // (arm-hold: 19 cm in 300 s; now under 0.1 mm).
+      projectOntoKeptRows(model, base, q, scratch, Va);
       const double norm = Va.norm();
       if (norm > 1e-12) {
         // Half the speed limit at most: the other half is left to the tasks (the step limit
