@@ -34,10 +34,29 @@ TEST_CASE("fatigue minimization lowers the peak fatigue while the tasks stay met
     // at 5-9 % (Validation: quiet stance), so the minimization can only move the load between
     // half-joints loaded alike: it lowers the peak, by less than the arm's 0.1. (Before the
     // quiet-stance posture the knee extensors carried 19 % and unloading them gave 0.1 and more.)
-    if (std::string(name) == "arm-hold")
-      CHECK(with.peakFatigue < without.peakFatigue - 0.1);
-    else
+    if (std::string(name) == "arm-hold") {
+      // The arm chain's shoulder girdle follows the scapulohumeral rhythm (equalities), and
+      // the fatigue constraint acts only in the null space of the equalities and of the hand
+      // on the load: what is left is the elbow's swivel (and the wrist), which moves almost
+      // no load off the shoulder flexors. Measured: peak 0.8960 with, 0.8966 without (before
+      // the rhythm, 0.63 with, the clavicle shrugged to 20 deg of elevation to carry the arm;
+      // with the thesis' unprojected constraint 0.74, but the hand dropped 19 cm off the
+      // load). So the minimization must not make the peak worse here...
+      CHECK(with.peakFatigue <= without.peakFatigue + 0.005);
+      // ...and the same hold with the upper body, the girdle within its +-2 SD band and the
+      // spine (30x dearer) free, does lower it: 0.90 -> 0.40, the hand within 0.1 mm, the
+      // clavicle elevated 6 deg (4 above the rhythm), the lumbar spine flexed 4 deg.
+      Scenario up = scenario(name);
+      up.chain = "upper-body";
+      const SimulationResult upWith = runScenario(human(), up);
+      up.options.minimization = false;
+      const SimulationResult upWithout = runScenario(human(), up);
+      CAPTURE(upWith.peakFatigue, upWithout.peakFatigue, upWith.maxTaskError);
+      CHECK(upWith.peakFatigue < upWithout.peakFatigue - 0.1);
+      CHECK(upWith.maxTaskError < 0.01);
+    } else {
       CHECK(with.peakFatigue < without.peakFatigue);
+    }
     if (std::string(name) == "contrapposto") {
       // The thesis' contrapposto shifted the weight onto one leg to unload the other leg's
       // knee extensors, which carried 19 % in the old stance. In the quiet stance of Woodhull et
@@ -121,10 +140,17 @@ TEST_CASE("tonus 0 leans on the passive torques of tendons and ligaments more th
           "[simulation][tonus]")
 {
   // Seed §5.3.2: tonus 0 lowers the active torque by the passive torques of tendons and
-  // ligaments alone, which are large near the joint limits; tonus 1 by the active ones. In the
-  // quiet stance of `contrapposto` the mean total passive torque over the second half of the
-  // run, every step, is about 180 against 70 N m. (In lifting, with the joint weights keeping
-  // the joints near rest, the two differ by under 10 %.)
+  // ligaments alone, which are large near the joint limits; tonus 1 by the active ones. So at
+  // tonus 0 the half-joint whose constraint is in force leans on its passive torque: in the
+  // quiet stance of `contrapposto`, over the steps a constraint is in force (every step), the
+  // passive torque on the constrained half-joint's side averages 10.9 N m at tonus 0 against
+  // 0.8 at tonus 1 (14.1 against 0.8 with a free shoulder girdle). The body's total passive
+  // torque is not a robust measure: it depends on which slouch the path ends in. With a free
+  // girdle it was 181 against 68 N m; with the girdle's band the tonus-0 run, which swings
+  // both shoulders to their 60 deg of extension, meets the band's lower edge (clavicle
+  // depression) at 315-405 s and ends on one leg instead (knee 42 deg): 75 against 68 N m.
+  // (In lifting, with the joint weights keeping the joints near rest, the two differ by under
+  // 10 % either way.)
   Scenario sc = scenario("contrapposto");
   sc.options.outputInterval = 0.0; // every step: the passive torque swings within seconds
   sc.options.tonus = 0.0;
@@ -134,15 +160,27 @@ TEST_CASE("tonus 0 leans on the passive torques of tendons and ligaments more th
   const Eigen::VectorXd& q0 = passive.frames.back().q;
   const Eigen::VectorXd& q1 = active.frames.back().q;
   CHECK((q0 - q1).cwiseAbs().maxCoeff() > 5 * M_PI / 180);
-  auto meanPassive = [](const SimulationResult& r) {
+  // The passive torque that helps the constrained half-joint (its own direction), averaged
+  // over the steps its constraint is in force.
+  auto helpingPassive = [](const SimulationResult& r, int& steps) {
     double sum = 0.0;
-    int n = 0;
-    for (size_t i = r.frames.size() / 2; i < r.frames.size(); ++i, ++n)
-      sum += r.frames[i].loads.passive.cwiseAbs().sum();
-    return sum / std::max(1, n);
+    steps = 0;
+    for (size_t i = 1; i < r.frames.size(); ++i) {
+      const int l = r.frames[i - 1].constrained;
+      if (l < 0)
+        continue;
+      const double sign = Model::halfJointIsPositive(l) ? 1.0 : -1.0;
+      sum += sign * r.frames[i].loads.passive[Model::halfJointDof(l)];
+      ++steps;
+    }
+    return sum / std::max(1, steps);
   };
-  CAPTURE(meanPassive(passive), meanPassive(active));
-  CHECK(meanPassive(passive) > 1.5 * meanPassive(active));
+  int n0 = 0, n1 = 0;
+  const double h0 = helpingPassive(passive, n0), h1 = helpingPassive(active, n1);
+  CAPTURE(h0, h1, n0, n1);
+  CHECK(n0 > 100); // the constraints were in force for a good part of the run
+  CHECK(n1 > 100);
+  CHECK(h0 > 5.0 * std::max(h1, 0.1));
 }
 
 TEST_CASE("scenario files are validated", "[simulation][errors]")
