@@ -457,7 +457,10 @@ inline const DofSpec kDofSpecs[] = {
     { 0, 0, 1 },
     "dorsiflexion",
     "plantarflexion",
-    20,
+    // Dorsiflexion under body weight, the range a standing person uses in a squat: the
+    // weight-bearing lunge test's tibial inclination, commonly 30-38 degrees in healthy adults
+    // and more than twice the non-weight-bearing 20 of AAOS (secondary sources; Model.md).
+    35,
     45,
     "ankle",
     { 0, kSrcAnderson },

@@ -186,8 +186,22 @@ BoundScenario bindScenario(const Model& model, const Scenario& sc, const std::st
     st.initialPostureDeg[k] = v;
   ReachSetup setup(model, st, sc.chain, parseHand(sc.hand));
   IKProblem problem = sc.hasGoal ? setup.problem(sc.goal) : setup.problemWithoutGoal();
-  for (const Scenario::Extra& e : sc.extraTasks)
+  for (const Scenario::Extra& e : sc.extraTasks) {
     problem.tasks.push_back(positionTask(model, e.site, e.target, 1));
+    // A limb with a task of its own weighs as the reaching arm does: the strategy's joint
+    // weights make the free arm dear (it moves only for balance), not an arm that holds a load.
+    const std::string side = e.site.substr(0, 2);
+    if (problem.dofWeights.size() > 0 && (side == "l_" || side == "r_"))
+      for (int k = 0; k < model.numDofs(); ++k) {
+        const std::string& n = model.dofs()[static_cast<size_t>(k)].name;
+        if (n.rfind(side, 0) != 0)
+          continue;
+        const std::string mirror = (side == "l_" ? "r_" : "l_") + n.substr(2);
+        const int j = model.findDof(mirror);
+        if (j >= 0)
+          problem.dofWeights[k] = std::min(problem.dofWeights[k], problem.dofWeights[j]);
+      }
+  }
   LoadCase loadCase{ setup.contactSegments(), {} };
   for (const Scenario::Load& l : sc.loads)
     loadCase.loads.push_back(massAtSite(model, l.site, l.kg));
@@ -220,8 +234,8 @@ Eigen::VectorXd fatigueReductionStep(const Eigen::VectorXd& V,
 
 namespace {
 /// v minus its component along the rows the step must keep (over the active DOFs): the hard
-/// equalities (a shoulder girdle that follows the rhythm) and the required position tasks of
-/// the highest level (the hand on its target). The thesis puts the fatigue constraint above
+/// equalities (a shoulder girdle that follows the rhythm), the supports (the feet) and the
+/// required position tasks of the highest level (the hand on its target). The thesis puts the fatigue constraint above
 /// every task; once the redundancy is used up, a constraint along those rows would move the
 /// hand off its target, so its direction is taken in their null space (a deviation, Method.md
 /// section 7).
@@ -250,12 +264,33 @@ void projectOntoKeptRows(const Model& model,
           rows.push_back(J.row(r));
       }
   }
-  if (rows.empty())
+  // The supports (the feet standing): their six equalities, over the active DOFs.
+  std::vector<Eigen::RowVectorXd> activeRows;
+  if (!pb.supports.empty()) {
+    forwardKinematics(model, scratch, q, pb.root);
+    Eigen::MatrixXd Jp, Jw;
+    for (const auto& support : pb.supports) {
+      const int seg = support.first;
+      pointJacobian(model, scratch, seg, scratch.pose[static_cast<size_t>(seg)].translation(),
+                    pb.activeDofs, Jp);
+      angularJacobian(model, scratch, seg, pb.activeDofs, Jw);
+      for (Eigen::Index r = 0; r < 3; ++r) {
+        activeRows.push_back(Jp.row(r));
+        activeRows.push_back(Jw.row(r));
+      }
+    }
+  }
+  if (rows.empty() && activeRows.empty())
     return;
-  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), v.size());
+  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size() + activeRows.size());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(nr, v.size());
   for (size_t i = 0; i < rows.size(); ++i)
     for (int k : pb.activeDofs)
       C(static_cast<Eigen::Index>(i), k) = rows[i][k];
+  for (size_t i = 0; i < activeRows.size(); ++i)
+    for (size_t j = 0; j < pb.activeDofs.size(); ++j)
+      C(static_cast<Eigen::Index>(rows.size() + i), pb.activeDofs[j]) =
+        activeRows[i][static_cast<Eigen::Index>(j)];
   const Eigen::MatrixXd G = C * C.transpose();
   const Eigen::VectorXd y = G.completeOrthogonalDecomposition().solve(C * v);
   v -= C.transpose() * y;

@@ -82,11 +82,12 @@ TEST_CASE("the constraint switches on at the threshold and off at the recovery l
           "[simulation]")
 {
   // Standing relaxed: as the posture shifts, half-joints that were loaded get unloaded and
-  // recover, so the hysteresis releases during the run. At tonus 1 the constraint follows the
-  // active torques, which it can move off a half-joint (3 releases in 30 min); at the
-  // scenario's tonus 0.4 every leg half-joint stays loaded alike and none recovers.
+  // recover, so the hysteresis releases during the run. At tonus 0 the constraint leans on the
+  // passive structures and moves the load from one half-joint to another (23 releases in 30
+  // min); at tonus 0.4 (the scenario's) and 1 every leg half-joint stays loaded alike and none
+  // recovers.
   Scenario sc = scenario("contrapposto");
-  sc.options.tonus = 1.0;
+  sc.options.tonus = 0.0;
   sc.options.outputInterval = 0.0; // every step
   const SimulationResult r = runScenario(human(), sc);
   const int nh = human().numHalfJoints();

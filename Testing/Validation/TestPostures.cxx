@@ -110,32 +110,38 @@ TEST_CASE("easy reaches keep the trunk upright, the head level and no joint at a
 // Beyond arm's length the trunk joins, more as the target moves away (Kaminski et al. 1995;
 // the functional-reach test: young adults reach 37-42 cm beyond arm's length with the feet
 // planted, Duncan et al. 1990, J Gerontol 45:M192), and nearby targets give nearby postures.
-// Up to 0.84 m in front at 1.30 m the CoM task keeps the CoM where quiet stance has it by moving
-// the hips back as the trunk leans (lean 35 degrees, pelvis 7 cm back at 0.84 m). From 0.86 m
-// on the posture family changes: the CoM reaches the front of the support polygon (a balance
-// edge is active), the pelvis stays over the feet and the arm rises instead (lean 26 degrees,
-// shoulder flexion 107). Documentation/Validation.md shows both.
+// At 1.30 m in front of the right shoulder: upright while the arm reaches (up to 0.60 m), then
+// the body leans over the ankles (the pelvis 4 cm forward at 0.78 m, as in the ankle strategy),
+// from 0.80 m the CoM is at the front of the support polygon and the free arm swings back as a
+// counterweight while the lumbar spine flexes (8 degrees at 0.80 m, 35 at 0.98 m). The farthest
+// reach at shoulder height is 1.05 m, 0.41 m beyond the horizontal arm's 0.64 m: young men's
+// functional reach is 42.4 cm (Duncan et al. 1990; Validation.md).
 TEST_CASE("the trunk joins beyond arm's length, gradually", "[validation][postures]")
 {
   const Model& m = male();
   std::vector<double> lean;
   Eigen::VectorXd previous;
-  double largestJump = 0;
+  double largestJump = 0, largestNeckJump = 0;
   std::string jumpDof;
-  for (double x = 0.30; x <= 0.841; x += 0.02) {
+  for (double x = 0.30; x <= 0.981; x += 0.02) {
     const Solved s = solveAt(m, "direct", "whole-body", { x, 1.30, 0.20 });
     CAPTURE(x);
     REQUIRE(s.r.reached);
     lean.push_back(s.deg(m, "vl5_flexion") + s.deg(m, "vt10_flexion"));
     if (previous.size() > 0)
-      for (int k = Model::kBaseDofs; k < m.numDofs(); ++k)
-        if (std::abs(s.q[k] - previous[k]) * kRadToDeg > largestJump) {
-          largestJump = std::abs(s.q[k] - previous[k]) * kRadToDeg;
-          jumpDof = m.dofs()[static_cast<size_t>(k)].name + " at x = " + std::to_string(x);
+      for (int k = Model::kBaseDofs; k < m.numDofs(); ++k) {
+        const std::string& n = m.dofs()[static_cast<size_t>(k)].name;
+        const double jump = std::abs(s.q[k] - previous[k]) * kRadToDeg;
+        if (n.rfind("vc7_", 0) == 0 || n.rfind("skullbase_", 0) == 0) {
+          largestNeckJump = std::max(largestNeckJump, jump);
+        } else if (jump > largestJump) {
+          largestJump = jump;
+          jumpDof = n + " at x = " + std::to_string(x);
         }
+      }
     previous = s.q;
   }
-  CAPTURE(lean, largestJump, jumpDof);
+  CAPTURE(lean, largestJump, jumpDof, largestNeckJump);
   // Upright while the arm reaches (x up to 0.60 m: the grip 0.45 m in front of the shoulder).
   for (size_t i = 0; i < lean.size() && 0.30 + 0.02 * static_cast<double>(i) <= 0.601; ++i)
     CHECK(std::abs(lean[i]) < 3.0);
@@ -147,6 +153,9 @@ TEST_CASE("the trunk joins beyond arm's length, gradually", "[validation][postur
   // last 10 degrees of extension take the last 2 cm of the arm's length; a change of posture
   // family moves joints by 25-90 degrees).
   CHECK(largestJump < 12.0);
+  // The neck swings more (16 degrees at 0.88 m): inside the gaze cone the head is free and
+  // follows the rest posture; where the cone's edge starts to bind, the neck turns to it.
+  CHECK(largestNeckJump < 20.0);
 }
 
 // Gaze: the eyes turn within the head by up to 30-45 degrees before the head moves (Guitton &

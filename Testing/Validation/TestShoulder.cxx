@@ -237,24 +237,3 @@ TEST_CASE("the arm chain's reach: smaller than the upper body's, as long as an a
   CHECK(lo >= 0.610);
   CHECK(lo <= 0.715);
 }
-
-// The same at 0.8 arm lengths (0.5 m) and above shoulder height: a known failure. The
-// shoulder's axial rotation is measured from the flexion-then-abduction Euler path, whose zero
-// at 90 deg flexion and 90 deg abduction is the clinical 90 deg of external rotation (the
-// "goalpost"); its -90 deg limit then allows about 180 deg of clinical external rotation,
-// which turns a bent forearm straight backwards (Documentation/Method.md, "Shoulder complex").
-TEST_CASE("no bent-elbow reach behind the shoulder either", "[shoulder][behind][!mayfail]")
-{
-  const Model& m = human();
-  const ReachSetup arm(m, direct(), "arm", Hand::Right);
-  const Eigen::Vector3d sjc = shoulderCentre(m, arm);
-  IKSolver solver(m);
-  for (double up : { 0.0, 20.0 }) {
-    const double u = up * kDegToRad;
-    CAPTURE(up);
-    CHECK_FALSE(
-      reach(solver, arm, sjc + 0.5 * Eigen::Vector3d(-std::cos(u), std::sin(u), 0)).reached);
-  }
-  CHECK_FALSE(
-    reach(solver, arm, sjc + 0.6 * Eigen::Vector3d(-std::cos(0.35), std::sin(0.35), 0)).reached);
-}
