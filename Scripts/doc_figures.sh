@@ -31,13 +31,14 @@ cp Testing/Data/Baseline/contrapposto_final.png "$img/contrapposto.png"
 show reach --strategy direct --chain whole-body --depth 4 --load 2 --hold 60 -o "$tmp/reach.vtu" \
   --png "$img/reach.png"
 
-# Validation: front and side views of the easy reaches, crouch and quiet stance.
+# Validation: front and side views of the easy and far reaches, crouch and seated.
 for t in 0.45,1.30,0.20 0.40,1.00,0.25 0.35,1.55,0.25 0.85,1.30,0.20; do
   name=reach-${t//,/_}
   for v in front right; do
     "$fik" solve --target "$t" --png "$img/validation/$name-$v.png" --view "$v" > /dev/null
   done
-  show solve --target "$t" --json | /usr/bin/python3 -c '
+  echo "\$ fatigueik solve --target $t --json"
+  "$fik" solve --target "$t" --json | /usr/bin/python3 -c '
 import json, sys
 j = json.load(sys.stdin); p = j["posture_deg"]
 print("  reached", j["reached"], {k: round(p[k], 1) for k in p
@@ -46,6 +47,7 @@ done
 for v in front right; do
   "$fik" solve --target 0.4,0.05,0.2 --strategy crouch --png "$img/validation/crouch-floor-$v.png" \
     --view "$v" > /dev/null
-  "$fik" posture --png "$img/validation/stance-$v.png" --view "$v" > /dev/null
+  "$fik" solve --target -0.40,0.90,0.35 --strategy seated --png "$img/validation/seated-behind-$v.png" \
+    --view "$v" > /dev/null
 done
 echo "pictures written to $img"

@@ -100,16 +100,17 @@ TEST_CASE("fatigue simulations converge as the time step shrinks", "[validation]
   // the corresponding time increment (hypothesis of slow motion)": the run is a discretization
   // of one motion, so its peak fatigue must not depend on the step. Within 3 % between 1 s
   // and 0.25 s is the goal (before: arm-hold 0.547 against 0.453, lifting 0.710 against 0.618,
-  // contrapposto 0.243 against 0.165). Arm-hold meets it (0.896 at every dt from 2 s to
-  // 0.25 s). The two standing scenarios miss it: lifting 5.7 %, contrapposto 6.5 % (0.129
-  // against 0.121; 0.122 at dt 0.125 s). Both load mirror half-joints alike (both shoulders'
-  // flexors or clavicle elevators, both hips' extensors), and the one constraint hops between
-  // equally fatigued ones at times that depend on the step; so they are held to 7 %.
+  // contrapposto 0.243 against 0.165). Arm-hold (0.896 at every dt from 2 s to 0.25 s) and
+  // lifting (0.842 against 0.860, 2.1 %) meet it. Contrapposto misses it: 0.129 against 0.121
+  // (6.5 %; 0.122 at dt 0.125 s). Quiet stance loads mirror half-joints alike (both clavicles'
+  // elevators, both hips' extensors), its peak stays just above the 0.1 threshold, and the one
+  // constraint hops between equally fatigued ones at times that depend on the step; so it is
+  // held to 7 %.
   for (const char* name : { "arm-hold", "lifting", "contrapposto" }) {
     const double coarse = peakAt(name, 1.0), fine = peakAt(name, 0.25);
     CAPTURE(name, coarse, fine);
     CHECK(fine > 0.1); // the runs did fatigue
-    CHECK(std::abs(coarse - fine) <= (std::string(name) == "arm-hold" ? 0.03 : 0.07) * fine);
+    CHECK(std::abs(coarse - fine) <= (std::string(name) == "contrapposto" ? 0.07 : 0.03) * fine);
   }
 }
 
