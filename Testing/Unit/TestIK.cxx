@@ -2,9 +2,12 @@
 #include "Common/Error.h"
 #include "IK/Solver.h"
 #include "IK/Strategy.h"
+#include "Kinematics/BodyVolume.h"
 #include "TestSupport.h"
 
 #include <catch2/catch.hpp>
+
+#include <random>
 
 #include <Eigen/SVD>
 
@@ -497,6 +500,98 @@ TEST_CASE("strategy files are validated and unknown names refused", "[ik][errors
     Contains("/tasks/0/level"));
   const Strategy noHand = readStrategyString(base + "]}", "s.json");
   REQUIRE_THROWS_WITH(ReachSetup(m, noHand, "arm", Hand::Right), Contains("no position task"));
+}
+
+TEST_CASE("strategy ranges and clearances: validated, and bound as the file says", "[ik][errors]")
+{
+  const Model& m = human();
+  const std::string head = R"({"format": "fatigueik-strategy", "version": 1, "name": "x",
+    "root": "pelvis", "chains": {"arm": ["r_shoulder_*", "r_elbow_*"]}, )";
+  const std::string tasks =
+    R"("tasks": [{"type": "position", "site": "r_grip", "target": "goal", "level": 1}]})";
+  REQUIRE_THROWS_WITH(readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [50, 20]}, )" + tasks, "s.json"),
+                      Contains("/range_deg/r_elbow_flexion") && Contains("lower < upper"));
+  REQUIRE_THROWS_WITH(readStrategyString(head + R"("range_deg": {"r_elbow_flexion": 20}, )" + tasks, "s.json"),
+                      Contains("[lower, upper]"));
+  REQUIRE_THROWS_WITH(readStrategyString(head + R"("clearance": [["r_forearm"]], )" + tasks, "s.json"),
+                      Contains("/clearance/0"));
+  REQUIRE_THROWS_WITH(
+    ReachSetup(m, readStrategyString(head + R"("clearance": [["r_forearm", "tail"]], )" + tasks, "s.json"),
+               "arm", Hand::Right),
+    Contains("clearance pair") && Contains("tail"));
+  // The start posture (elbow at 10 degrees) outside a range is an error, not a silent jump.
+  REQUIRE_THROWS_WITH(
+    ReachSetup(m, readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [30, 90]}, )" + tasks, "s.json"),
+               "arm", Hand::Right),
+    Contains("r_elbow_flexion") && Contains("range_deg"));
+  // A range becomes two rows, c q <= b, on the chain's DOF only; a pair, one clearance.
+  const ReachSetup setup(
+    m,
+    readStrategyString(head + R"("range_deg": {"*_elbow_flexion": [5, 90]},
+      "clearance": [["{side}_forearm", "thorax"]], )" + tasks, "s.json"),
+    "arm",
+    Hand::Right);
+  const IKProblem pb = setup.problem({ 0.4, 1.2, 0.2 });
+  REQUIRE(pb.constraints.size() == 2);
+  const int k = m.dofIndex("r_elbow_flexion");
+  CHECK(pb.constraints[0].c[k] == 1.0);
+  CHECK(pb.constraints[0].b == Approx(90 * M_PI / 180));
+  CHECK(pb.constraints[1].c[k] == -1.0);
+  CHECK(pb.constraints[1].b == Approx(-5 * M_PI / 180));
+  CHECK(pb.constraints[0].c.cwiseAbs().sum() == 1.0);
+  REQUIRE(pb.clearances.size() == 1);
+  CHECK(pb.clearances[0].segmentA == m.segmentIndex("r_forearm"));
+  CHECK(pb.clearances[0].segmentB == m.segmentIndex("thorax"));
+  CHECK(pb.clearances[0].radiusA > 0.02);
+  CHECK(pb.clearances[0].radiusB > 0.08);
+  // Solving towards the other side of the elbow range: the solver stops at the strategy's bound.
+  IKSolver solver(m);
+  Data d(m);
+  forwardKinematics(m, d, setup.startPosture());
+  const Eigen::Vector3d shoulder =
+    d.pose[static_cast<size_t>(m.segmentIndex("r_upperarm"))].translation();
+  const Eigen::Vector3d near = shoulder + Eigen::Vector3d(0.05, -0.05, 0.0);
+  reach(solver, setup, near, Eigen::VectorXd());
+  CHECK(solver.data().q[k] <= 90 * M_PI / 180 + 1e-9);
+  const ReachSetup free(m, readStrategyString(head + tasks, "s.json"), "arm", Hand::Right);
+  reach(solver, free, near, Eigen::VectorXd());
+  CHECK(solver.data().q[k] > 100 * M_PI / 180); // without the range the elbow goes past it
+}
+
+TEST_CASE("closest points of two segments", "[kinematics]")
+{
+  Eigen::Vector3d pa, pb;
+  // Crossing perpendicular segments 1 apart.
+  CHECK(closestPoints({ -1, 0, 0 }, { 1, 0, 0 }, { 0, -1, 1 }, { 0, 1, 1 }, pa, pb) ==
+        Approx(1.0));
+  CHECK(pa.isApprox(Eigen::Vector3d(0, 0, 0)));
+  CHECK(pb.isApprox(Eigen::Vector3d(0, 0, 1)));
+  // Parallel, overlapping: the distance between the lines.
+  CHECK(closestPoints({ 0, 0, 0 }, { 2, 0, 0 }, { 1, 0.5, 0 }, { 3, 0.5, 0 }, pa, pb) ==
+        Approx(0.5));
+  // End to end: the nearest ends.
+  CHECK(closestPoints({ 0, 0, 0 }, { 1, 0, 0 }, { 2, 0, 0 }, { 3, 1, 0 }, pa, pb) == Approx(1.0));
+  CHECK(pa.isApprox(Eigen::Vector3d(1, 0, 0)));
+  CHECK(pb.isApprox(Eigen::Vector3d(2, 0, 0)));
+  // A point against a segment.
+  CHECK(closestPoints({ 0.5, 2, 0 }, { 0.5, 2, 0 }, { 0, 0, 0 }, { 1, 0, 0 }, pa, pb) ==
+        Approx(2.0));
+  CHECK(pb.isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  // Against brute force on random segments.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d a0(u(rng), u(rng), u(rng)), a1(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d b0(u(rng), u(rng), u(rng)), b1(u(rng), u(rng), u(rng));
+    double best = 1e9;
+    for (int s = 0; s <= 200; ++s)
+      for (int t = 0; t <= 200; ++t)
+        best = std::min(best, ((a0 + (a1 - a0) * (s / 200.0)) - (b0 + (b1 - b0) * (t / 200.0))).norm());
+    const double d = closestPoints(a0, a1, b0, b1, pa, pb);
+    CHECK(d <= best + 1e-12);
+    CHECK(d >= best - 0.02);
+    CHECK((pa - pb).norm() == Approx(d));
+  }
 }
 
 TEST_CASE("wildcard patterns", "[ik]")

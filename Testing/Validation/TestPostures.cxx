@@ -9,6 +9,7 @@
 #include "Fatigue/Simulation.h"
 #include "Reach/ReachHold.h"
 #include "IK/Strategy.h"
+#include "Kinematics/BodyVolume.h"
 #include "Kinematics/Kinematics.h"
 
 #include <catch2/catch.hpp>
@@ -290,4 +291,42 @@ TEST_CASE("holding the hand where it hangs keeps the quiet stance", "[validation
   const JointLoads jl =
     jointLoads(m, passive, a[0].posture, LoadCase{ setup.contactSegments(), {} }, d);
   CHECK(jl.targetLoad.maxCoeff() < 0.10);
+}
+
+// No limb through the body (issue 13 item 6): a cross-body reach passed the reaching forearm 6-7
+// cm into the abdomen's volume; with the strategy's clearance pairs the forearm's volume stays
+// outside the trunk's and the thighs' (linearized every iteration: within 2 mm).
+TEST_CASE("the reaching forearm does not pass through the trunk or the thighs",
+          "[validation][postures]")
+{
+  const Model& m = male();
+  const Strategy with = loadStrategy("direct", FATIGUEIK_DATA_DIR);
+  Strategy without = with;
+  without.clearance.clear();
+  REQUIRE_FALSE(with.clearance.empty());
+  auto gap = [&](const IKProblem& pb, const Data& d) {
+    double g = 1e9;
+    for (const Clearance& c : pb.clearances) {
+      const Eigen::Isometry3d& A = d.pose[static_cast<size_t>(c.segmentA)];
+      const Eigen::Isometry3d& B = d.pose[static_cast<size_t>(c.segmentB)];
+      Eigen::Vector3d pa, pb2;
+      g = std::min(g, closestPoints(A * c.a0, A * c.a1, B * c.b0, B * c.b1, pa, pb2) -
+                        c.radiusA - c.radiusB);
+    }
+    return g;
+  };
+  for (const char* chain : { "whole-body" })
+    for (const Eigen::Vector3d goal :
+         { Eigen::Vector3d(0.25, 1.00, -0.25), Eigen::Vector3d(0.15, 0.90, -0.20) }) {
+      const IKProblem pb = ReachSetup(m, with, chain, Hand::Right).problem(goal);
+      IKSolver a(m), b(m);
+      const ReachResult ra = reach(a, ReachSetup(m, with, chain, Hand::Right), goal, {});
+      const ReachResult rb = reach(b, ReachSetup(m, without, chain, Hand::Right), goal, {});
+      const double gWith = gap(pb, a.data()), gWithout = gap(pb, b.data());
+      CAPTURE(chain, goal.transpose(), ra.reached, rb.reached, gWith, gWithout);
+      CHECK(rb.reached);
+      CHECK(gWithout < -0.03); // without the pairs the forearm sinks into the abdomen
+      CHECK(gWith > -0.003);
+      CHECK(ra.reached); // the trunk turns, and the hand still gets there
+    }
 }
