@@ -45,7 +45,8 @@ TEST_CASE("fatigue minimization lowers the peak fatigue while the tasks stay met
       CHECK(with.peakFatigue <= without.peakFatigue + 0.005);
       // ...and the same hold with the upper body, the girdle within its +-2 SD band and the
       // spine (30x dearer) free, does lower it: 0.90 -> 0.40, the hand within 0.1 mm, the
-      // clavicle elevated 6 deg (4 above the rhythm), the lumbar spine flexed 4 deg.
+      // clavicle elevated 8.4 deg (6.4 above the rhythm, within the band's 6.6), the lumbar
+      // spine flexed 3.6 deg.
       Scenario up = scenario(name);
       up.chain = "upper-body";
       const SimulationResult upWith = runScenario(human(), up);
@@ -83,7 +84,7 @@ TEST_CASE("the constraint switches on at the threshold and off at the recovery l
 {
   // Standing relaxed: as the posture shifts, half-joints that were loaded get unloaded and
   // recover, so the hysteresis releases during the run. At tonus 0 the constraint leans on the
-  // passive structures and moves the load from one half-joint to another (23 releases in 30
+  // passive structures and moves the load from one half-joint to another (19 releases in 30
   // min); at tonus 0.4 (the scenario's) and 1 every leg half-joint stays loaded alike and none
   // recovers.
   Scenario sc = scenario("contrapposto");
@@ -144,14 +145,11 @@ TEST_CASE("tonus 0 leans on the passive torques of tendons and ligaments more th
   // ligaments alone, which are large near the joint limits; tonus 1 by the active ones. So at
   // tonus 0 the half-joint whose constraint is in force leans on its passive torque: in the
   // quiet stance of `contrapposto`, over the steps a constraint is in force (every step), the
-  // passive torque on the constrained half-joint's side averages 10.9 N m at tonus 0 against
-  // 0.8 at tonus 1 (14.1 against 0.8 with a free shoulder girdle). The body's total passive
-  // torque is not a robust measure: it depends on which slouch the path ends in. With a free
-  // girdle it was 181 against 68 N m; with the girdle's band the tonus-0 run, which swings
-  // both shoulders to their 60 deg of extension, meets the band's lower edge (clavicle
-  // depression) at 315-405 s and ends on one leg instead (knee 42 deg): 75 against 68 N m.
-  // (In lifting, with the joint weights keeping the joints near rest, the two differ by under
-  // 10 % either way.)
+  // passive torque on the constrained half-joint's side averages 14.6 N m at tonus 0 against
+  // -3.0 at tonus 1 (10.9 against 0.8 before the balance changes of issue 13, 14.1 against 0.8
+  // with a free shoulder girdle). The body's total passive torque is not a robust measure: it
+  // depends on which slouch the path ends in (now 130 against 65 N m; with the girdle's band
+  // and the old CoM task, 75 against 68).
   Scenario sc = scenario("contrapposto");
   sc.options.outputInterval = 0.0; // every step: the passive torque swings within seconds
   sc.options.tonus = 0.0;

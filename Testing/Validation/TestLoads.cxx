@@ -161,7 +161,7 @@ TEST_CASE("the effort-aware posture is lighter than the plain reach", "[validati
   REQUIRE(compared >= 4);
   // With the joint weights (arm first) the plain reach is already light at chest and shoulder
   // height; where the trunk and legs are redundant, low in front, the effort task lowers the
-  // peak (0.35, 0.40, 0.30): 0.715 -> 0.656).
+  // peak (0.35, 0.40, 0.30): 0.719 -> 0.672).
   CHECK(sumWith < sumWithout);
   REQUIRE((with[3].reached && without[3].reached));
   const double low = jointLoads(m, passive, with[3].posture, lc, d).targetLoad.maxCoeff();
