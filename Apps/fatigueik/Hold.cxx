@@ -4,6 +4,7 @@
 
 #include "Options.h"
 
+#include "Common/Error.h"
 #include "Common/Files.h"
 #include "Dynamics/Torques.h"
 #include "Fatigue/Hold.h"
@@ -101,11 +102,17 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
   bool balanced = true;
   if (dofs.empty()) {
     r = fik::reachAndHold(solver, scratch, context, goal, Eigen::VectorXd(), query);
+    if (r.posture.size() == 0) // decided without IK: nothing to hold
+      throw fik::Error("--target " + target + " is " + fik::toString(r.status) +
+                       ": no posture to hold");
   } else {
-    // A prescribed posture: the start posture with the given DOFs, held as it is (no IK).
+    // A prescribed posture: the start posture with the given DOFs, held as it is (no IK),
+    // placed from the strategy's root (the seat stays under a seated body, crouch's left foot
+    // on the floor).
     r.posture = setup.startPosture();
     applyDofAngles(m, dofs, r.posture);
-    fik::forwardKinematics(m, scratch, r.posture);
+    fik::forwardKinematics(m, scratch, r.posture, setup.root());
+    r.posture = scratch.q;
     goal = fik::sitePosition(m, scratch, setup.gripSite());
     r.reached = true;
   }

@@ -1,5 +1,7 @@
 #include "Options.h"
 
+#include "vtkRenderingOpenGLConfigure.h" // VTK_USE_X: this VTK renders through X
+
 #include "Body/ModelIO.h"
 #include "Common/Error.h"
 #include "Common/Files.h"
@@ -119,12 +121,14 @@ void requireExtension(const std::string& option, const std::string& path, const 
 {
   if (extensionOf(path) != ext)
     throw UsageError(option + " '" + path + "' must end in " + ext);
-  // Debian's VTK renders through X only: without a display the first render aborts the
-  // process, so a picture asked for without one is an error before any work.
+  // A VTK that renders through X (Debian's) aborts the process at the first render without a
+  // display, so a picture asked for without one is an error before any work.
+#ifdef VTK_USE_X
   const char* display = std::getenv("DISPLAY");
   if (ext == ".png" && (display == nullptr || *display == '\0'))
     throw fik::Error(option + " " + path +
                      ": pictures need an X display (none is set: run under xvfb-run -a)");
+#endif
 }
 
 void requireExtensionIfGiven(const std::string& option,

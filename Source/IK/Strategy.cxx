@@ -462,20 +462,39 @@ ReachSetup::ReachSetup(const Model& model,
       throw Error(where + ": the support polygon is degenerate");
   }
 
-  // Joint weights: the longest matching pattern's, divided by the square of the DOF's range
-  // of motion (rad) for a revolute DOF: a displacement counts as a fraction of the range, as
-  // in Santos' discomfort (Marler et al. 2005), so a small range (vl5 rotation, 14 degrees)
-  // weighs more than a large one (elbow flexion, 150 degrees) at the same file weight.
+  // Joint weights: the most specific matching pattern's (the most literal characters, so
+  // "{side}_shoulder_*" beats "*_shoulder_*"; two different weights equally specific are an
+  // error), divided by the square of the DOF's range of motion (rad) for a revolute DOF: a
+  // displacement counts as a fraction of the range, as in Santos' discomfort (Marler et al.
+  // 2005), so a small range (vl5 rotation, 14 degrees) weighs more than a large one (elbow
+  // flexion, 150 degrees) at the same file weight.
+  auto literal = [](const std::string& p) {
+    return static_cast<long>(p.size()) - std::count(p.begin(), p.end(), '*');
+  };
+  for (const auto& [pat, wgt] : strategy.jointWeights) {
+    bool any = false;
+    for (const Dof& dof : model.dofs())
+      any = any || matchPattern(substitute(pat, hand), dof.name);
+    if (!any)
+      throw Error(where + ": joint_weights pattern '" + pat + "' matches no DOF");
+  }
   if (!strategy.jointWeights.empty()) {
     weights_ = Eigen::VectorXd::Ones(model.numDofs());
     for (int k = 0; k < model.numDofs(); ++k) {
       const Dof& dof = model.dofs()[static_cast<size_t>(k)];
-      size_t best = 0;
+      long best = -1;
+      std::string bestPattern;
       for (const auto& [pat, wgt] : strategy.jointWeights) {
         const std::string p = substitute(pat, hand);
-        if (p.size() >= best && matchPattern(p, dof.name)) {
-          best = p.size();
+        if (!matchPattern(p, dof.name))
+          continue;
+        if (literal(p) > best) {
+          best = literal(p);
+          bestPattern = pat;
           weights_[k] = wgt;
+        } else if (literal(p) == best && wgt != weights_[k]) {
+          throw Error(where + ": joint_weights patterns '" + bestPattern + "' and '" + pat +
+                      "' give " + dof.name + " different weights and are equally specific");
         }
       }
       const double range = dof.upper - dof.lower;
@@ -486,6 +505,11 @@ ReachSetup::ReachSetup(const Model& model,
 
   // Narrowed ranges: c q <= b rows on the chain's DOFs (the start posture must satisfy them).
   for (const auto& [pat, range] : strategy.rangeDeg) {
+    bool any = false;
+    for (const Dof& dof : model.dofs())
+      any = any || matchPattern(substitute(pat, hand), dof.name);
+    if (!any)
+      throw Error(where + ": range_deg pattern '" + pat + "' matches no DOF");
     for (int k : active_) { // a pattern may name DOFs outside this chain
       const Dof& dof = model.dofs()[static_cast<size_t>(k)];
       if (!matchPattern(substitute(pat, hand), dof.name))
@@ -509,6 +533,7 @@ ReachSetup::ReachSetup(const Model& model,
 
   // Self-collision pairs: every matching pair of segments with a volume.
   for (const auto& [patA, patB] : strategy.clearance) {
+    const size_t before = clearances_.size();
     bool anyA = false, anyB = false;
     for (int a = 0; a < model.numSegments(); ++a) {
       if (!matchPattern(substitute(patA, hand), model.segments()[static_cast<size_t>(a)].name))
@@ -529,6 +554,9 @@ ReachSetup::ReachSetup(const Model& model,
     }
     if (!anyA || !anyB)
       throw Error(where + ": clearance pair '" + patA + "', '" + patB + "' matches no segment");
+    if (clearances_.size() == before)
+      throw Error(where + ": clearance pair '" + patA + "', '" + patB +
+                  "' matches no two segments with a body volume");
   }
 
   // Tasks.

@@ -166,6 +166,8 @@ Local anthropometric(const Model& model, int segment, const Anthropometry& A, do
     l.a = heel + Eigen::Vector3d(l.cap, l.ua, 0);
     l.b = toe + Eigen::Vector3d(-l.cap, l.ub, 0);
   }
+  if (!l.valid)
+    return equalVolume(model, segment); // a segment ANSUR does not size: its equal-volume capsule
   return l;
 }
 

@@ -331,6 +331,7 @@ class FatigueCommands(unittest.TestCase):
         self.assertLess(lever, model["arm_length_m"] + model["hand_length_m"])
         self.assertEqual(with2["most_fatigued"], "r_shoulder_flexion+")
         for args, needle in ((("--dof", "r_shoulder_flexion=90", "--target", "0.4,1.2,0.2"), "exclude"),
+                             (("--target", "0.4,-0.1,0.2"), "below the floor"),
                              ((), "--target"),
                              (("--dof", "r_shoulder_flexion=300"), "outside the limits")):
             code, _, err = run("hold", "--duration", "10", *args)

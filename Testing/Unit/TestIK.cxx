@@ -519,6 +519,27 @@ TEST_CASE("strategy ranges and clearances: validated, and bound as the file says
     ReachSetup(m, readStrategyString(head + R"("clearance": [["r_forearm", "tail"]], )" + tasks, "s.json"),
                "arm", Hand::Right),
     Contains("clearance pair") && Contains("tail"));
+  // A pattern that names nothing is a typo, not a no-op.
+  REQUIRE_THROWS_WITH(
+    ReachSetup(m, readStrategyString(head + R"("range_deg": {"*_hip_flexon": [70, 125]}, )" + tasks, "s.json"),
+               "arm", Hand::Right),
+    Contains("range_deg pattern '*_hip_flexon' matches no DOF"));
+  REQUIRE_THROWS_WITH(
+    ReachSetup(m, readStrategyString(head + R"("joint_weights": {"*_elbw_*": 3}, )" + tasks, "s.json"),
+               "arm", Hand::Right),
+    Contains("joint_weights pattern '*_elbw_*' matches no DOF"));
+  // The most specific pattern wins; two as specific with different weights are an error.
+  const ReachSetup weighted(
+    m, readStrategyString(head + R"("joint_weights": {"*_elbow_*": 3, "{side}_elbow_*": 7}, )" + tasks, "s.json"),
+    "arm", Hand::Right);
+  const Dof& elbow = m.dofs()[static_cast<size_t>(m.dofIndex("r_elbow_flexion"))];
+  const double range = elbow.upper - elbow.lower;
+  CHECK(weighted.jointWeights()[m.dofIndex("r_elbow_flexion")] == Approx(7 / (range * range)));
+  CHECK(weighted.jointWeights()[m.dofIndex("l_elbow_flexion")] == Approx(3 / (range * range)));
+  REQUIRE_THROWS_WITH(
+    ReachSetup(m, readStrategyString(head + R"("joint_weights": {"r_elbow_*": 3, "*_elbow_f*": 7}, )" + tasks, "s.json"),
+               "arm", Hand::Right),
+    Contains("equally specific"));
   // The start posture (elbow at 10 degrees) outside a range is an error, not a silent jump.
   REQUIRE_THROWS_WITH(
     ReachSetup(m, readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [30, 90]}, )" + tasks, "s.json"),

@@ -191,8 +191,8 @@ TEST_CASE("looking at the target uses the eyes and the neck, never the trunk",
 // well flexed and the lower back near neutral, not in a stoop. Published squats: knee flexion
 // 149 degrees crouching with trunk rotation (Hyodo et al. 2017, Braz J Phys Ther 21:159), 157
 // with the heels up, hip flexion 95 +- 27 with the heels flat (Hemmerich et al. 2006, J Orthop
-// Res 24:770). The model's ankle stops at its 20-degree non-weight-bearing limit (AAOS), so its
-// knees stay below the published squat (Validation.md).
+// Res 24:770). The model's knee stops at 140 degrees, below the published deep squat
+// (Validation.md).
 TEST_CASE("crouch reaches the floor in a squat, not a stoop", "[validation][postures]")
 {
   const Model& m = male();
@@ -203,8 +203,8 @@ TEST_CASE("crouch reaches the floor in a squat, not a stoop", "[validation][post
     CAPTURE(goal.transpose(), s.deg(m, "l_knee_flexion"), s.deg(m, "r_knee_flexion"),
             s.deg(m, "vl5_flexion"), s.deg(m, "l_hip_flexion"), s.deg(m, "r_hip_flexion"));
     REQUIRE(s.r.reached);
-    CHECK(s.deg(m, "l_knee_flexion") > 85.0);
-    CHECK(s.deg(m, "r_knee_flexion") > 85.0);
+    CHECK(s.deg(m, "l_knee_flexion") > 95.0);
+    CHECK(s.deg(m, "r_knee_flexion") > 95.0);
     CHECK(s.deg(m, "vl5_flexion") < 20.0);
     CHECK(std::abs(s.deg(m, "vl5_lateral_bending")) < 10.0);
   }
@@ -255,10 +255,10 @@ TEST_CASE("a symmetric task gives a symmetric posture", "[validation][postures]"
     if (n.rfind("r_", 0) != 0)
       continue;
     const std::string l = "l_" + n.substr(2);
-    // Mirror: flexions and elevations are equal, abductions and rotations are mirrored by the
-    // model's left-right convention, so the magnitudes are compared.
+    // The model mirrors the left side's axes (Model.md), so a mirrored posture has equal
+    // signed angles.
     CAPTURE(n, deg(n), deg(l));
-    CHECK(std::abs(std::abs(deg(n)) - std::abs(deg(l))) < 5.0);
+    CHECK(std::abs(deg(n) - deg(l)) < 5.0);
   }
 }
 
