@@ -50,7 +50,9 @@ if [ "$mode" = run ]; then
   xvfb-run -a "$build/bin/fatigueik" posture -o "$out/standing.vtp" --png "$out/standing.png"
   echo "== open $out/reach.vtu in ParaView (colour by Fatigue); the picture is $out/reach.png"
 else
-  (cd "$build" && xvfb-run -a ctest --output-on-failure -j "$(nproc)")
+  # -noreset: Xvfb otherwise resets when its last client leaves, and a test that connects
+  # during the reset gets "bad X server connection" (pvbatch aborted so under ctest -j2).
+  (cd "$build" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure -j "$(nproc)")
   # The core and its unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer
   # (no VTK): any report fails the run.
   asan=${SANITIZE_BUILD_DIR:-$top/build-sanitize}

@@ -9,6 +9,7 @@ import os
 import re
 import shutil
 import subprocess
+import time
 import sys
 import unittest
 
@@ -36,15 +37,17 @@ def pvbatch(*args):
             "(target paraview_python: apt-get download python3-paraview, dpkg -x); see the "
             "build's warning (apt-get update, perhaps)")
     env = dict(os.environ, PYTHONPATH=PV_PYTHON)
-    for attempt in range(2):
+    for attempt in range(5):
         p = subprocess.run([PVBATCH, "--force-offscreen-rendering", *args], env=env,
                            capture_output=True, text=True, timeout=240)
         # pvbatch sometimes aborts at start-up with "bad X server connection" when several X
-        # clients start at once (seen under xvfb-run with ctest -j2): one more try, said aloud.
+        # clients start at once (seen under xvfb-run with ctest -j2, while the CLI tests draw
+        # their pictures): a few more tries, a second apart, said aloud.
         if p.returncode == 0 or "bad X server connection" not in p.stderr:
             break
         print(f"pvbatch could not connect to the X server (DISPLAY={os.environ.get('DISPLAY')}); "
               "trying again", file=sys.stderr)
+        time.sleep(1.0 + attempt)
     if p.returncode != 0:
         raise AssertionError(f"pvbatch {' '.join(args)} failed ({p.returncode}):\n"
                              f"{p.stdout}\n{p.stderr[:3000]}")
