@@ -84,7 +84,7 @@ TEST_CASE("easy reaches keep the trunk upright, the head level and no joint at a
           "[validation][postures]")
 {
   const Model& m = male();
-  for (const Eigen::Vector3d goal : { Eigen::Vector3d(0.45, 1.30, 0.20),
+  for (const Eigen::Vector3d& goal : { Eigen::Vector3d(0.45, 1.30, 0.20),
                                       Eigen::Vector3d(0.40, 1.00, 0.25),
                                       Eigen::Vector3d(0.35, 1.55, 0.25),
                                       Eigen::Vector3d(0.30, 1.20, 0.35) }) {
@@ -170,7 +170,7 @@ TEST_CASE("looking at the target uses the eyes and the neck, never the trunk",
   // Arm chain: the trunk may not move at all; whole body: the gaze still leaves it alone for a
   // target low in front (a hand 0.8 m below the eyes) where the old exact aim bent the lumbar
   // spine to its limits.
-  for (const Eigen::Vector3d goal :
+  for (const Eigen::Vector3d& goal :
        { Eigen::Vector3d(0.45, 1.30, 0.20), Eigen::Vector3d(0.40, 0.85, 0.25) }) {
     const Solved s = solveAt(m, "direct", "whole-body", goal);
     CAPTURE(goal.transpose(), s.r.gazeError * kRadToDeg);
@@ -196,7 +196,7 @@ TEST_CASE("looking at the target uses the eyes and the neck, never the trunk",
 TEST_CASE("crouch reaches the floor in a squat, not a stoop", "[validation][postures]")
 {
   const Model& m = male();
-  for (const Eigen::Vector3d goal : { Eigen::Vector3d(0.40, 0.05, 0.20),
+  for (const Eigen::Vector3d& goal : { Eigen::Vector3d(0.40, 0.05, 0.20),
                                       Eigen::Vector3d(0.30, 0.10, -0.20),
                                       Eigen::Vector3d(0.40, 0.30, 0.25) }) {
     const Solved s = solveAt(m, "crouch", "whole-body", goal);
@@ -219,7 +219,7 @@ TEST_CASE("seated reach stays on the seat", "[validation][postures]")
   const Model m = buildDefaultHuman({ Sex::Male, 1.87, 98.0 });
   const Solved behind = solveAt(m, "seated", "whole-body", { -1.33, 0.26, 0.0 });
   CHECK_FALSE(behind.r.reached);
-  for (const Eigen::Vector3d goal : { Eigen::Vector3d(-1.33, 0.26, 0.0),
+  for (const Eigen::Vector3d& goal : { Eigen::Vector3d(-1.33, 0.26, 0.0),
                                       Eigen::Vector3d(-0.40, 0.90, 0.35),
                                       Eigen::Vector3d(0.90, 0.80, 0.20),
                                       Eigen::Vector3d(0.40, 0.20, 0.30),
@@ -316,7 +316,7 @@ TEST_CASE("the reaching forearm does not pass through the trunk or the thighs",
     return g;
   };
   for (const char* chain : { "whole-body" })
-    for (const Eigen::Vector3d goal :
+    for (const Eigen::Vector3d& goal :
          { Eigen::Vector3d(0.25, 1.00, -0.25), Eigen::Vector3d(0.15, 0.90, -0.20) }) {
       const IKProblem pb = ReachSetup(m, with, chain, Hand::Right).problem(goal);
       IKSolver a(m), b(m);
