@@ -220,11 +220,11 @@ int cmdHold(const std::string& name, const std::vector<std::string>& args)
     return 0;
   }
   std::cout << (!dofs.empty() ? std::string("prescribed posture")
-                 : r.reached ? fik::toString(r.status)
-                             : "NOT reached (holding the closest posture)")
-            << (balanced ? "" : " (CoM outside the support polygon)")
-            << ", " << fixed(loadKg, 1) << " kg held for " << fixed(duration, 1) << " s ("
-            << st.name << " / " << how.chain << ")\n";
+                : r.reached   ? fik::toString(r.status)
+                              : "NOT reached (holding the closest posture)")
+            << (balanced ? "" : " (CoM outside the support polygon)") << ", " << fixed(loadKg, 1)
+            << " kg held for " << fixed(duration, 1) << " s (" << st.name << " / " << how.chain
+            << ")\n";
   if (hr.overload)
     std::cout << "  OVERLOAD: some half-joint needs more than its strength (target load > 1)\n";
   std::cout

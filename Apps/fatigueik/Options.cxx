@@ -121,8 +121,8 @@ void requireExtension(const std::string& option, const std::string& path, const 
 {
   if (extensionOf(path) != ext)
     throw UsageError(option + " '" + path + "' must end in " + ext);
-  // A VTK that renders through X (Debian's) aborts the process at the first render without a
-  // display, so a picture asked for without one is an error before any work.
+    // A VTK that renders through X (Debian's) aborts the process at the first render without a
+    // display, so a picture asked for without one is an error before any work.
 #ifdef VTK_USE_X
   const char* display = std::getenv("DISPLAY");
   if (ext == ".png" && (display == nullptr || *display == '\0'))

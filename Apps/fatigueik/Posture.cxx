@@ -68,8 +68,8 @@ int cmdPosture(const std::string& name, const std::vector<std::string>& args)
     const fik::ReachResult r = fik::reach(solver, setup, goal, Eigen::VectorXd());
     q = solver.data().q;
     std::cout << (r.reached ? "reached" : "NOT reached (the closest posture)") << ": grip "
-              << fixed(1000 * r.positionError, 1) << " mm from the target ("
-              << st.name << " / " << how.chain << " / " << how.hand << ")\n";
+              << fixed(1000 * r.positionError, 1) << " mm from the target (" << st.name << " / "
+              << how.chain << " / " << how.hand << ")\n";
   }
   applyDofAngles(m, dofs, q);
 

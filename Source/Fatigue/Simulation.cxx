@@ -235,10 +235,10 @@ Eigen::VectorXd fatigueReductionStep(const Eigen::VectorXd& V,
 namespace {
 /// v minus its component along the rows the step must keep (over the active DOFs): the hard
 /// equalities (a shoulder girdle that follows the rhythm), the supports (the feet) and the
-/// required position tasks of the highest level (the hand on its target). The thesis puts the fatigue constraint above
-/// every task; once the redundancy is used up, a constraint along those rows would move the
-/// hand off its target, so its direction is taken in their null space (a deviation, Method.md
-/// section 7).
+/// required position tasks of the highest level (the hand on its target). The thesis puts the
+/// fatigue constraint above every task; once the redundancy is used up, a constraint along those
+/// rows would move the hand off its target, so its direction is taken in their null space (a
+/// deviation, Method.md section 7).
 void projectOntoKeptRows(const Model& model,
                          const IKProblem& pb,
                          const Eigen::VectorXd& q,
@@ -271,8 +271,12 @@ void projectOntoKeptRows(const Model& model,
     Eigen::MatrixXd Jp, Jw;
     for (const auto& support : pb.supports) {
       const int seg = support.first;
-      pointJacobian(model, scratch, seg, scratch.pose[static_cast<size_t>(seg)].translation(),
-                    pb.activeDofs, Jp);
+      pointJacobian(model,
+                    scratch,
+                    seg,
+                    scratch.pose[static_cast<size_t>(seg)].translation(),
+                    pb.activeDofs,
+                    Jp);
       angularJacobian(model, scratch, seg, pb.activeDofs, Jw);
       for (Eigen::Index r = 0; r < 3; ++r) {
         activeRows.push_back(Jp.row(r));

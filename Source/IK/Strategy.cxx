@@ -516,8 +516,8 @@ ReachSetup::ReachSetup(const Model& model,
         continue;
       const double lo = range.first * M_PI / 180.0, hi = range.second * M_PI / 180.0;
       if (start_[k] < lo - 1e-9 || start_[k] > hi + 1e-9)
-        throw Error(where + ": the start posture's " + dof.name + " is outside range_deg '" +
-                    pat + "'");
+        throw Error(where + ": the start posture's " + dof.name + " is outside range_deg '" + pat +
+                    "'");
       LinearConstraint up, down;
       up.name = dof.name + " strategy upper bound";
       up.c = Eigen::VectorXd::Zero(model.numDofs());

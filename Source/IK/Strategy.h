@@ -125,9 +125,9 @@ private:
   std::vector<Eigen::Vector2d> polygon_;
   std::vector<std::pair<int, Eigen::Isometry3d>> supports_;
   std::vector<LinearConstraint> constraints_; ///< the shoulder girdle's (IK/ShoulderRhythm.h)
-  std::vector<Task> tasks_; ///< resolved, goal-free
+  std::vector<Task> tasks_;                   ///< resolved, goal-free
   std::vector<int> goalTasks_;
-  Eigen::VectorXd weights_; ///< per model DOF (empty: no joint weights)
+  Eigen::VectorXd weights_;              ///< per model DOF (empty: no joint weights)
   std::vector<LinearConstraint> ranges_; ///< the strategy's narrowed ranges, as inequalities
   std::vector<Clearance> clearances_;    ///< the strategy's self-collision pairs
 };

@@ -193,7 +193,11 @@ double capsuleRadius(const Model& model, int segment)
   return std::sqrt(0.25 * (l.ua + l.ub) * (l.wa + l.wb));
 }
 
-bool segmentAxis(const Model& model, int segment, Eigen::Vector3d& a, Eigen::Vector3d& b, double& radius)
+bool segmentAxis(const Model& model,
+                 int segment,
+                 Eigen::Vector3d& a,
+                 Eigen::Vector3d& b,
+                 double& radius)
 {
   const Local l = localVolume(model, segment);
   if (!l.valid)

@@ -36,7 +36,11 @@ double capsuleRadius(const Model& model, int segment);
 
 /// A segment's volume axis in the segment's own frame (a, b) and its equivalent radius;
 /// false for a segment without volume.
-bool segmentAxis(const Model& model, int segment, Eigen::Vector3d& a, Eigen::Vector3d& b, double& radius);
+bool segmentAxis(const Model& model,
+                 int segment,
+                 Eigen::Vector3d& a,
+                 Eigen::Vector3d& b,
+                 double& radius);
 /// The closest points pa on [a0, a1] and pb on [b0, b1] (Ericson, Real-Time Collision
 /// Detection, 5.1.9); returns |pa - pb|.
 double closestPoints(const Eigen::Vector3d& a0,

@@ -509,49 +509,71 @@ TEST_CASE("strategy ranges and clearances: validated, and bound as the file says
     "root": "pelvis", "chains": {"arm": ["r_shoulder_*", "r_elbow_*"]}, )";
   const std::string tasks =
     R"("tasks": [{"type": "position", "site": "r_grip", "target": "goal", "level": 1}]})";
-  REQUIRE_THROWS_WITH(readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [50, 20]}, )" + tasks, "s.json"),
-                      Contains("/range_deg/r_elbow_flexion") && Contains("lower < upper"));
-  REQUIRE_THROWS_WITH(readStrategyString(head + R"("range_deg": {"r_elbow_flexion": 20}, )" + tasks, "s.json"),
-                      Contains("[lower, upper]"));
-  REQUIRE_THROWS_WITH(readStrategyString(head + R"("clearance": [["r_forearm"]], )" + tasks, "s.json"),
-                      Contains("/clearance/0"));
   REQUIRE_THROWS_WITH(
-    ReachSetup(m, readStrategyString(head + R"("clearance": [["r_forearm", "tail"]], )" + tasks, "s.json"),
-               "arm", Hand::Right),
+    readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [50, 20]}, )" + tasks, "s.json"),
+    Contains("/range_deg/r_elbow_flexion") && Contains("lower < upper"));
+  REQUIRE_THROWS_WITH(
+    readStrategyString(head + R"("range_deg": {"r_elbow_flexion": 20}, )" + tasks, "s.json"),
+    Contains("[lower, upper]"));
+  REQUIRE_THROWS_WITH(
+    readStrategyString(head + R"("clearance": [["r_forearm"]], )" + tasks, "s.json"),
+    Contains("/clearance/0"));
+  REQUIRE_THROWS_WITH(
+    ReachSetup(
+      m,
+      readStrategyString(head + R"("clearance": [["r_forearm", "tail"]], )" + tasks, "s.json"),
+      "arm",
+      Hand::Right),
     Contains("clearance pair") && Contains("tail"));
   // A pattern that names nothing is a typo, not a no-op.
   REQUIRE_THROWS_WITH(
-    ReachSetup(m, readStrategyString(head + R"("range_deg": {"*_hip_flexon": [70, 125]}, )" + tasks, "s.json"),
-               "arm", Hand::Right),
+    ReachSetup(
+      m,
+      readStrategyString(head + R"("range_deg": {"*_hip_flexon": [70, 125]}, )" + tasks, "s.json"),
+      "arm",
+      Hand::Right),
     Contains("range_deg pattern '*_hip_flexon' matches no DOF"));
   REQUIRE_THROWS_WITH(
-    ReachSetup(m, readStrategyString(head + R"("joint_weights": {"*_elbw_*": 3}, )" + tasks, "s.json"),
-               "arm", Hand::Right),
+    ReachSetup(m,
+               readStrategyString(head + R"("joint_weights": {"*_elbw_*": 3}, )" + tasks, "s.json"),
+               "arm",
+               Hand::Right),
     Contains("joint_weights pattern '*_elbw_*' matches no DOF"));
   // The most specific pattern wins; two as specific with different weights are an error.
   const ReachSetup weighted(
-    m, readStrategyString(head + R"("joint_weights": {"*_elbow_*": 3, "{side}_elbow_*": 7}, )" + tasks, "s.json"),
-    "arm", Hand::Right);
+    m,
+    readStrategyString(head + R"("joint_weights": {"*_elbow_*": 3, "{side}_elbow_*": 7}, )" + tasks,
+                       "s.json"),
+    "arm",
+    Hand::Right);
   const Dof& elbow = m.dofs()[static_cast<size_t>(m.dofIndex("r_elbow_flexion"))];
   const double range = elbow.upper - elbow.lower;
   CHECK(weighted.jointWeights()[m.dofIndex("r_elbow_flexion")] == Approx(7 / (range * range)));
   CHECK(weighted.jointWeights()[m.dofIndex("l_elbow_flexion")] == Approx(3 / (range * range)));
   REQUIRE_THROWS_WITH(
-    ReachSetup(m, readStrategyString(head + R"("joint_weights": {"r_elbow_*": 3, "*_elbow_f*": 7}, )" + tasks, "s.json"),
-               "arm", Hand::Right),
+    ReachSetup(
+      m,
+      readStrategyString(head + R"("joint_weights": {"r_elbow_*": 3, "*_elbow_f*": 7}, )" + tasks,
+                         "s.json"),
+      "arm",
+      Hand::Right),
     Contains("equally specific"));
   // The start posture (elbow at 10 degrees) outside a range is an error, not a silent jump.
   REQUIRE_THROWS_WITH(
-    ReachSetup(m, readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [30, 90]}, )" + tasks, "s.json"),
-               "arm", Hand::Right),
+    ReachSetup(m,
+               readStrategyString(head + R"("range_deg": {"r_elbow_flexion": [30, 90]}, )" + tasks,
+                                  "s.json"),
+               "arm",
+               Hand::Right),
     Contains("r_elbow_flexion") && Contains("range_deg"));
   // A range becomes two rows, c q <= b, on the chain's DOF only; a pair, one clearance.
-  const ReachSetup setup(
-    m,
-    readStrategyString(head + R"("range_deg": {"*_elbow_flexion": [5, 90]},
-      "clearance": [["{side}_forearm", "thorax"]], )" + tasks, "s.json"),
-    "arm",
-    Hand::Right);
+  const ReachSetup setup(m,
+                         readStrategyString(head + R"("range_deg": {"*_elbow_flexion": [5, 90]},
+      "clearance": [["{side}_forearm", "thorax"]], )" +
+                                              tasks,
+                                            "s.json"),
+                         "arm",
+                         Hand::Right);
   const IKProblem pb = setup.problem({ 0.4, 1.2, 0.2 });
   REQUIRE(pb.constraints.size() == 2);
   const int k = m.dofIndex("r_elbow_flexion");
@@ -583,8 +605,7 @@ TEST_CASE("closest points of two segments", "[kinematics]")
 {
   Eigen::Vector3d pa, pb;
   // Crossing perpendicular segments 1 apart.
-  CHECK(closestPoints({ -1, 0, 0 }, { 1, 0, 0 }, { 0, -1, 1 }, { 0, 1, 1 }, pa, pb) ==
-        Approx(1.0));
+  CHECK(closestPoints({ -1, 0, 0 }, { 1, 0, 0 }, { 0, -1, 1 }, { 0, 1, 1 }, pa, pb) == Approx(1.0));
   CHECK(pa.isApprox(Eigen::Vector3d(0, 0, 0)));
   CHECK(pb.isApprox(Eigen::Vector3d(0, 0, 1)));
   // Parallel, overlapping: the distance between the lines.
@@ -607,7 +628,8 @@ TEST_CASE("closest points of two segments", "[kinematics]")
     double best = 1e9;
     for (int s = 0; s <= 200; ++s)
       for (int t = 0; t <= 200; ++t)
-        best = std::min(best, ((a0 + (a1 - a0) * (s / 200.0)) - (b0 + (b1 - b0) * (t / 200.0))).norm());
+        best =
+          std::min(best, ((a0 + (a1 - a0) * (s / 200.0)) - (b0 + (b1 - b0) * (t / 200.0))).norm());
     const double d = closestPoints(a0, a1, b0, b1, pa, pb);
     CHECK(d <= best + 1e-12);
     CHECK(d >= best - 0.02);

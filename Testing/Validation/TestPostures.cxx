@@ -7,10 +7,10 @@
 #include "Common/Units.h"
 #include "Dynamics/Torques.h"
 #include "Fatigue/Simulation.h"
-#include "Reach/ReachHold.h"
 #include "IK/Strategy.h"
 #include "Kinematics/BodyVolume.h"
 #include "Kinematics/Kinematics.h"
+#include "Reach/ReachHold.h"
 
 #include <catch2/catch.hpp>
 
@@ -85,9 +85,9 @@ TEST_CASE("easy reaches keep the trunk upright, the head level and no joint at a
 {
   const Model& m = male();
   for (const Eigen::Vector3d& goal : { Eigen::Vector3d(0.45, 1.30, 0.20),
-                                      Eigen::Vector3d(0.40, 1.00, 0.25),
-                                      Eigen::Vector3d(0.35, 1.55, 0.25),
-                                      Eigen::Vector3d(0.30, 1.20, 0.35) }) {
+                                       Eigen::Vector3d(0.40, 1.00, 0.25),
+                                       Eigen::Vector3d(0.35, 1.55, 0.25),
+                                       Eigen::Vector3d(0.30, 1.20, 0.35) }) {
     const Solved s = solveAt(m, "direct", "whole-body", goal);
     CAPTURE(goal.transpose(), s.thoraxLean);
     REQUIRE(s.r.reached);
@@ -197,11 +197,15 @@ TEST_CASE("crouch reaches the floor in a squat, not a stoop", "[validation][post
 {
   const Model& m = male();
   for (const Eigen::Vector3d& goal : { Eigen::Vector3d(0.40, 0.05, 0.20),
-                                      Eigen::Vector3d(0.30, 0.10, -0.20),
-                                      Eigen::Vector3d(0.40, 0.30, 0.25) }) {
+                                       Eigen::Vector3d(0.30, 0.10, -0.20),
+                                       Eigen::Vector3d(0.40, 0.30, 0.25) }) {
     const Solved s = solveAt(m, "crouch", "whole-body", goal);
-    CAPTURE(goal.transpose(), s.deg(m, "l_knee_flexion"), s.deg(m, "r_knee_flexion"),
-            s.deg(m, "vl5_flexion"), s.deg(m, "l_hip_flexion"), s.deg(m, "r_hip_flexion"));
+    CAPTURE(goal.transpose(),
+            s.deg(m, "l_knee_flexion"),
+            s.deg(m, "r_knee_flexion"),
+            s.deg(m, "vl5_flexion"),
+            s.deg(m, "l_hip_flexion"),
+            s.deg(m, "r_hip_flexion"));
     REQUIRE(s.r.reached);
     CHECK(s.deg(m, "l_knee_flexion") > 95.0);
     CHECK(s.deg(m, "r_knee_flexion") > 95.0);
@@ -220,10 +224,10 @@ TEST_CASE("seated reach stays on the seat", "[validation][postures]")
   const Solved behind = solveAt(m, "seated", "whole-body", { -1.33, 0.26, 0.0 });
   CHECK_FALSE(behind.r.reached);
   for (const Eigen::Vector3d& goal : { Eigen::Vector3d(-1.33, 0.26, 0.0),
-                                      Eigen::Vector3d(-0.40, 0.90, 0.35),
-                                      Eigen::Vector3d(0.90, 0.80, 0.20),
-                                      Eigen::Vector3d(0.40, 0.20, 0.30),
-                                      Eigen::Vector3d(0.20, 1.60, 0.30) }) {
+                                       Eigen::Vector3d(-0.40, 0.90, 0.35),
+                                       Eigen::Vector3d(0.90, 0.80, 0.20),
+                                       Eigen::Vector3d(0.40, 0.20, 0.30),
+                                       Eigen::Vector3d(0.20, 1.60, 0.30) }) {
     const Solved s = solveAt(m, "seated", "whole-body", goal);
     CAPTURE(goal.transpose(), s.r.reached, s.deg(m, "r_hip_flexion"));
     CHECK(s.r.comInSupport);
@@ -243,8 +247,13 @@ TEST_CASE("a symmetric task gives a symmetric posture", "[validation][postures]"
   REQUIRE(r.initialReached);
   const Eigen::VectorXd& q = r.frames.front().q;
   auto deg = [&](const std::string& n) { return q[m.dofIndex(n)] * kRadToDeg; };
-  for (const char* n : { "base_obliquity", "base_yaw", "vl5_lateral_bending", "vl5_rotation",
-                         "vt10_lateral_bending", "vt10_rotation", "vc7_lateral_bending" }) {
+  for (const char* n : { "base_obliquity",
+                         "base_yaw",
+                         "vl5_lateral_bending",
+                         "vl5_rotation",
+                         "vt10_lateral_bending",
+                         "vt10_rotation",
+                         "vc7_lateral_bending" }) {
     CAPTURE(n, deg(n));
     CHECK(std::abs(deg(n)) < 1.0);
   }
@@ -310,8 +319,8 @@ TEST_CASE("the reaching forearm does not pass through the trunk or the thighs",
       const Eigen::Isometry3d& A = d.pose[static_cast<size_t>(c.segmentA)];
       const Eigen::Isometry3d& B = d.pose[static_cast<size_t>(c.segmentB)];
       Eigen::Vector3d pa, pb2;
-      g = std::min(g, closestPoints(A * c.a0, A * c.a1, B * c.b0, B * c.b1, pa, pb2) -
-                        c.radiusA - c.radiusB);
+      g = std::min(
+        g, closestPoints(A * c.a0, A * c.a1, B * c.b0, B * c.b1, pa, pb2) - c.radiusA - c.radiusB);
     }
     return g;
   };

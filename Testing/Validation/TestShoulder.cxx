@@ -157,7 +157,7 @@ TEST_CASE("humeral extension and horizontal abduction stay within the published 
         }
       }
   CAPTURE(sagittalBehind, maxExtension, horizontal, mostPosteriorPlane);
-  CHECK(sagittalBehind > 5);   // the shell does ask for extension
+  CHECK(sagittalBehind > 5); // the shell does ask for extension
   // The largest normal extension published (Norkin & White's table: 44 to 70 deg; AAOS 60,
   // Boone & Azen 62): the envelope is linear and a slightly adducted arm extends a little more.
   CHECK(maxExtension <= 70.0);

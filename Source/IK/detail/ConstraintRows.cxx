@@ -153,7 +153,10 @@ void linearizeConstraints(const Model& model,
     pointJacobian(model, data, cl.segmentA, pa, act, Ja);
     pointJacobian(model, data, cl.segmentB, pbt, act, Jb);
     // d + n (Ja - Jb) dq >= min(minimum, d): -n (Ja - Jb) dq <= d - min(minimum, d).
-    Row row{ -(n.transpose() * (Ja - Jb)), d - std::min(minimum, d), false, Row::Clearance,
+    Row row{ -(n.transpose() * (Ja - Jb)),
+             d - std::min(minimum, d),
+             false,
+             Row::Clearance,
              static_cast<int>(i) };
     if (row.c.squaredNorm() < 1e-20)
       continue; // the chain moves neither
