@@ -34,6 +34,18 @@ std::string toString(StopReason r)
   return "?";
 }
 
+IterationPhases& IterationPhases::operator+=(const IterationPhases& o)
+{
+  approach += o.approach;
+  lowerLevels += o.lowerLevels;
+  settling += o.settling;
+  takenBack += o.takenBack;
+  bounded += o.bounded;
+  gained += o.gained;
+  promised += o.promised;
+  return *this;
+}
+
 bool SolveReport::allTasksMet() const
 {
   return std::all_of(tasks.begin(), tasks.end(), [](const TaskReport& t) { return t.met; });
@@ -169,7 +181,7 @@ StepReport IKSolver::step(const IKProblem& pb, Eigen::VectorXd& q, double dt, So
     active.dq.array() *= scale.array();
     active.restore.array() *= scale.array();
   }
-  ws.limits.take(model_, pb, options_, dt, active.restore, active.dq, q);
+  rep.stepScale = ws.limits.take(model_, pb, options_, dt, active.restore, active.dq, q);
   rep.stepNorm = active.dq.norm();
   updateForwardKinematics(model_, data_, q, pb.root, needsMass(pb, inSolve));
   q = data_.q;
@@ -417,6 +429,7 @@ SolveReport IKSolver::solve(const IKProblem& pb, Eigen::VectorXd& q)
   }
   Eigen::VectorXd bestQ = q;
   int iterations = best.iterations;
+  IterationPhases phases = best.phases;
   std::mt19937 rng(0x5eedu);
   for (int a = 1; a <= options_.restarts && !free.empty(); ++a) {
     Eigen::VectorXd qa = start;
@@ -426,6 +439,7 @@ SolveReport IKSolver::solve(const IKProblem& pb, Eigen::VectorXd& q)
     }
     SolveReport r = solveOnce(pb, qa);
     iterations += r.iterations;
+    phases += r.phases;
     const bool better = (!top.met(best) && top.met(r)) || merit(pb, r) < merit(pb, best);
     if (better) {
       best = r;
@@ -436,6 +450,7 @@ SolveReport IKSolver::solve(const IKProblem& pb, Eigen::VectorXd& q)
       break;
   }
   best.iterations = iterations;
+  best.phases = phases;
   q = bestQ;
   kinematics(pb, q, false); // data() describes the returned posture
   return best;
@@ -460,6 +475,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   double current = merit(pb, rep);
   const bool anyOptional =
     std::any_of(pb.tasks.begin(), pb.tasks.end(), [](const Task& t) { return t.optional; });
+  IterationPhases phases;
   int settling = 0; // iterations since the required tasks were first met (0: not yet)
   double settleBest = std::numeric_limits<double>::infinity();
   int it = 0;
@@ -474,6 +490,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
         break;
       }
       ++settling;
+      ++phases.settling;
       mode.taskScale = std::min(1.0, mode.taskScale * 1.5);
       mode.optionalScale = std::min(1.0, mode.optionalScale * 1.5);
       Eigen::VectorXd& before = ws_->before;
@@ -492,6 +509,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
           ok = requiredMet(pb, rep);
         }
         if (!ok) {
+          --phases.settling; // taken back: not an iteration (as `it` counts them)
           q = before;
           rep = kept;
           kinematics(pb, q, true);
@@ -508,8 +526,10 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     double promise = top.promise(rep) * mode.taskScale;
     last = step(pb, q, options_.dt, &mode);
     lastIds = mode.activeIds;
+    const bool approaching = !top.met(rep);
     if (!last.feasible) {
       reason = StopReason::Infeasible;
+      ++(approaching ? phases.approach : phases.lowerLevels);
       ++it;
       evaluate(pb, q, rep, true);
       break;
@@ -519,11 +539,20 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     if (next > current && mode.taskScale > options_.minTaskScale &&
         !backtrack(pb, q, current, mode, rep, next, promise)) {
       q = before; // take the step back and ask the tasks for less
+      ++phases.takenBack;
       mode.rejected();
       evaluate(pb, q, rep, true);
       continue;
     }
     current = next;
+    if (approaching) {
+      ++phases.approach;
+      phases.bounded += last.stepScale < 1.0 ? 1 : 0;
+      phases.gained += topBefore - top.residual(rep);
+      phases.promised += promise;
+    } else {
+      ++phases.lowerLevels;
+    }
     mode.accepted(options_, topBefore - top.residual(rep), promise);
     if (stall.stalled(rep, current, last.stepNorm, it)) {
       reason = StopReason::Stalled;
@@ -537,6 +566,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
   SolveReport out = rep;
   out.reason = reason;
   out.iterations = it;
+  out.phases = phases;
   out.activeConstraints.clear();
   for (const auto& [kind, index] : lastIds)
     out.activeConstraints.push_back(detail::constraintName(model_, pb, kind, index));

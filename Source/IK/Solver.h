@@ -225,10 +225,27 @@ struct StepReport
 {
   double time = 0.0; ///< simulated time after the step (s)
   int activeSetLoops = 0;
-  double stepNorm = 0.0; ///< |dq| taken
-  bool feasible = true;  ///< the working set could be satisfied
-  std::string conflict;  ///< when not: the constraint that contradicts the ones before it
+  double stepNorm = 0.0;  ///< |dq| taken
+  double stepScale = 1.0; ///< the share of the task step taken within the joint-step bounds
+  bool feasible = true;   ///< the working set could be satisfied
+  std::string conflict;   ///< when not: the constraint that contradicts the ones before it
   std::vector<std::string> activeConstraints; ///< inequalities in the final working set
+};
+
+/// Where a solve's iterations went (over all attempts; for profiles: fatigueik_bench_reach
+/// --stats). approach + lowerLevels + settling + takenBack = iterations.
+struct IterationPhases
+{
+  int approach = 0;    ///< accepted steps while the highest required level was not met
+  int lowerLevels = 0; ///< accepted steps with it met but another required task, a hard
+                       ///< constraint (to 1e-9), a support or the balance not yet
+  int settling = 0;    ///< steps of the optional tasks once everything required was met
+  int takenBack = 0;   ///< steps that made the required tasks worse, taken back
+  int bounded = 0;     ///< approach steps cut short by the per-iteration joint-step bound
+  /// Over the approach steps: the highest required level's decrease of its residual, and what
+  /// the linearization promised for it (the tasks' clamped steps times the task scale).
+  double gained = 0.0, promised = 0.0;
+  IterationPhases& operator+=(const IterationPhases& o);
 };
 
 /// How a solve ended, with the residuals and constraints at its final posture.
@@ -236,6 +253,7 @@ struct SolveReport
 {
   StopReason reason = StopReason::IterationCap;
   int iterations = 0;                         ///< over all attempts
+  IterationPhases phases;                     ///< where they went
   int restarts = 0;                           ///< attempts after the first
   double time = 0.0;                          ///< simulated time at the end (s)
   std::vector<TaskReport> tasks;              ///< residuals at the final posture

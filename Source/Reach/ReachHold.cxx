@@ -128,6 +128,7 @@ void lowerEffort(IKSolver& solver,
   if (!(E > 0) || !(before >= ctx.hold().effortThreshold))
     return;
   for (int i = 0; i < ctx.hold().effortIterations; ++i) {
+    ++a.effortIterations;
     for (size_t j = 0; j < p.activeDofs.size(); ++j) {
       const int k = p.activeDofs[j];
       const double pull =
@@ -146,6 +147,7 @@ void lowerEffort(IKSolver& solver,
   // is still there).
   ReachResult again =
     reach(solver, setup, goal, q, query.tolerance, query.gazeRequired, handTolerance);
+  a.effortIterations += again.solve.iterations;
   if (!again.reached)
     return;
   const double after =
@@ -153,6 +155,7 @@ void lowerEffort(IKSolver& solver,
   if (!(after < before))
     return;
   again.solve.iterations += r.solve.iterations;
+  again.solve.phases = r.solve.phases; // the reach's own (the re-solve's are effortIterations)
   r = std::move(again);
   a.maxTargetLoad = after;
 }
@@ -218,10 +221,13 @@ PointAnswer reachAndHold(IKSolver& solver,
                               query.gazeRequired,
                               handTolerance);
     again.solve.iterations += r.solve.iterations;
-    if (again.reached)
+    again.solve.phases += r.solve.phases;
+    if (again.reached) {
       r = std::move(again);
-    else
+    } else {
       r.solve.iterations = again.solve.iterations;
+      r.solve.phases = again.solve.phases;
+    }
   }
   a.seconds.reach = since(t0);
   t0 = Clock::now();
@@ -236,6 +242,7 @@ PointAnswer reachAndHold(IKSolver& solver,
   a.insideSegment = r.insideSegment;
   a.positionError = r.positionError;
   a.iterations = r.solve.iterations;
+  a.phases = r.solve.phases;
   a.posture = std::move(r.posture);
   if (a.reached && ctx.hold().hold > 0) {
     t0 = Clock::now();

@@ -76,8 +76,14 @@ struct PointAnswer
   double fatigue = std::numeric_limits<double>::quiet_NaN();   ///< max MF after the hold
   double endurance = std::numeric_limits<double>::quiet_NaN(); ///< s, weakest half-joint
   int weakest = -1;                                            ///< its index
-  bool queried = false;   ///< false: decided without IK (below the floor)
-  int iterations = 0;     ///< IK iterations its query took (all attempts)
+  bool queried = false; ///< false: decided without IK (below the floor)
+  int iterations = 0;   ///< IK iterations its query took (all attempts)
+  /// Where the reach solve's iterations went (all its attempts; without the effort task's);
+  /// for profiles only, like `seconds`.
+  IterationPhases phases;
+  /// The effort task's steps and its verifying solve's iterations, whether or not its posture
+  /// was kept (those of a kept one are also in `iterations`); for profiles only.
+  int effortIterations = 0;
   int insideSegment = -1; ///< the segment holding the goal (PointStatus::InsideBody)
   /// Largest target load of the reached posture before and after the effort task (NaN when
   /// it did not run); maxTargetLoad <= maxTargetLoadBefore.

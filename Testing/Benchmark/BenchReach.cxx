@@ -5,6 +5,7 @@
 // Usage: fatigueik_bench_reach [depth ...] [--chain NAME] [--threads N] [--stats]
 //   --threads N: only that thread count (default: 1 and all cores)
 //   --stats:     where the time goes (the queries' phases: reach IK, effort task, hold fatigue;
+//                the reach solves' iterations by phase: approach, lower levels, settling;
 //                the rest of the threads' wall time: octree, scheduling, idle), where the IK
 //                iterations go (reached / unreached corners) and a histogram of iterations
 //                per query
@@ -147,6 +148,30 @@ int main(int argc, char** argv)
           std::printf(" %zu-%zu:%ld", 10 * b, 10 * b + 9, bins[b]);
         std::printf(" %zu+:%ld", 10 * (bins.size() - 1), bins.back());
         std::printf("\n");
+        // The reach solves' iterations by phase (IterationPhases), for reached and unreached
+        // corners, and the effort task's steps and verifying solves.
+        for (bool reached : { true, false }) {
+          fik::IterationPhases ph;
+          long effort = 0, n = 0;
+          for (const fik::ReachCorner& c : v.corners)
+            if (c.queried && c.reached == reached) {
+              ph += c.phases;
+              effort += c.effortIterations;
+              ++n;
+            }
+          const double per = n ? 1.0 / double(n) : 0.0;
+          std::printf("      %-9s per query: approach %.1f (%.0f %% cut by the joint-step bound; "
+                      "the hand got %.0f %% of the promised decrease), lower levels and "
+                      "constraints %.1f, settling %.1f, taken back %.1f, effort task %.1f\n",
+                      reached ? "reached" : "unreached",
+                      ph.approach * per,
+                      ph.approach ? 100.0 * ph.bounded / ph.approach : 0.0,
+                      ph.promised > 0 ? 100.0 * ph.gained / ph.promised : 0.0,
+                      ph.lowerLevels * per,
+                      ph.settling * per,
+                      ph.takenBack * per,
+                      double(effort) * per);
+        }
       }
     }
   }

@@ -592,6 +592,79 @@ TEST_CASE("a solve is not converged while the centre of mass is outside the supp
   CHECK(r.tasks[static_cast<size_t>(hand)].met);
 }
 
+TEST_CASE("a solve's iteration phases add up to its iterations", "[ik][profile]")
+{
+  const Model& m = human();
+  for (const char* name : { "direct", "crouch" }) {
+    const ReachSetup setup(m, loadStrategy(name), "whole-body", Hand::Right);
+    IKSolver solver(m);
+    // Reached near and far, and out of reach (restarts: the phases of every attempt count).
+    for (const Eigen::Vector3d& goal : { Eigen::Vector3d(0.45, 1.3, 0.2),
+                                         Eigen::Vector3d(0.4, 0.3, 0.4),
+                                         Eigen::Vector3d(0.0, 3.0, 0.2) }) {
+      INFO(name << " goal " << goal.transpose());
+      Eigen::VectorXd q = setup.startPosture();
+      const SolveReport r = solver.solve(setup.problem(goal), q);
+      const IterationPhases& ph = r.phases;
+      CHECK(ph.approach + ph.lowerLevels + ph.settling + ph.takenBack == r.iterations);
+      CHECK(ph.approach >= 1); // every goal starts far from the grip
+      CHECK(ph.bounded <= ph.approach);
+      CHECK(ph.promised > 0);
+      if (r.allTasksMet())
+        CHECK(ph.gained > 0);
+      if (goal.y() > 2.5) {
+        CHECK(r.reason != StopReason::Converged);
+        CHECK(ph.settling == 0); // never met: nothing to settle
+      }
+    }
+  }
+  // The hand already at its goal, the centre of mass outside crouch's polygon: the first step,
+  // which starts bringing the balance in, is one of "lower levels and constraints" (the later
+  // ones, with the hand pulled off its goal by the first, are approach steps again).
+  const ReachSetup setup(m, loadStrategy("crouch"), "whole-body", Hand::Right);
+  Data d(m);
+  forwardKinematics(m, d, setup.startPosture());
+  const Eigen::Vector3d grip = sitePosition(m, d, m.siteIndex("r_grip"));
+  IKProblem p = setup.problem(grip);
+  for (Task& t : p.tasks)
+    if (t.type == TaskType::LookAt)
+      t.optional = true;
+  IKSolver solver(m);
+  Eigen::VectorXd q = setup.startPosture();
+  const SolveReport r = solver.solve(p, q);
+  CHECK(r.phases.lowerLevels >= 1);
+  CHECK(r.phases.approach + r.phases.lowerLevels + r.phases.settling + r.phases.takenBack ==
+        r.iterations);
+}
+
+TEST_CASE("a step reports the share of its task step that the joint-step bound let through",
+          "[ik][profile]")
+{
+  const Model& m = human();
+  const ReachSetup setup(m, loadStrategy("direct"), "whole-body", Hand::Right);
+  const IKProblem p = setup.problem(Eigen::Vector3d(0.6, 1.6, 0.5));
+  for (double bound : { 0.02, 10.0 }) {
+    SolverOptions o;
+    o.maxJointStep = bound;
+    IKSolver solver(m, o);
+    Eigen::VectorXd q = setup.startPosture();
+    const Eigen::VectorXd q0 = q;
+    const StepReport s = solver.step(p, q, 0.01);
+    double largest = 0.0;
+    for (int k : p.activeDofs)
+      largest = std::max(largest, std::abs(q[k] - q0[k]));
+    INFO("bound " << bound << " largest DOF change " << largest);
+    if (bound < 1.0) {
+      CHECK(s.stepScale < 1.0);
+      CHECK(largest <= bound + 1e-3); // the supports' own restoring increment is taken whole
+      CHECK(largest > 0.5 * bound);
+    } else {
+      CHECK(s.stepScale == 1.0);
+      CHECK(largest > 0.02); // the same step uncut moves some DOF further than the tight bound
+    }
+  }
+}
+
 TEST_CASE("the gaze meets a free look-at target within 2 degrees", "[ik][lookat]")
 {
   const Model& m = human();

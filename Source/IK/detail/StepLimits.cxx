@@ -18,13 +18,13 @@ inline void moveDof(const Model& model, const IKProblem& pb, int k, double d, Ei
 }
 } // namespace
 
-void StepLimits::take(const Model& model,
-                      const IKProblem& pb,
-                      const SolverOptions& o,
-                      double dt,
-                      const Eigen::VectorXd& restore,
-                      Eigen::VectorXd& dq,
-                      Eigen::VectorXd& q)
+double StepLimits::take(const Model& model,
+                        const IKProblem& pb,
+                        const SolverOptions& o,
+                        double dt,
+                        const Eigen::VectorXd& restore,
+                        Eigen::VectorXd& dq,
+                        Eigen::VectorXd& q)
 {
   const std::vector<int>& act = pb.activeDofs;
   const Eigen::Index na = static_cast<Eigen::Index>(act.size());
@@ -51,6 +51,7 @@ void StepLimits::take(const Model& model,
   move = scale * rest;
   for (Eigen::Index j = 0; j < na; ++j)
     moveDof(model, pb, act[static_cast<size_t>(j)], dq[j], q);
+  return scale;
 }
 
 void StepLimits::shorten(const Model& model,

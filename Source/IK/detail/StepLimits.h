@@ -26,14 +26,14 @@ struct StepLimits
 
   /// dq (over the active DOFs) = restore + s (dq - restore), s the largest scale in [0, 1]
   /// within the limits; q moves by it, each DOF clamped to its joint limits when the problem
-  /// has them.
-  void take(const Model& model,
-            const IKProblem& pb,
-            const SolverOptions& o,
-            double dt,
-            const Eigen::VectorXd& restore,
-            Eigen::VectorXd& dq,
-            Eigen::VectorXd& q);
+  /// has them. Returns s.
+  double take(const Model& model,
+              const IKProblem& pb,
+              const SolverOptions& o,
+              double dt,
+              const Eigen::VectorXd& restore,
+              Eigen::VectorXd& dq,
+              Eigen::VectorXd& q);
   /// q = the last step's start moved by restore + alpha times its scaled task part (clamped
   /// likewise).
   void shorten(const Model& model,
