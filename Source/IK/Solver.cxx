@@ -41,6 +41,7 @@ IterationPhases& IterationPhases::operator+=(const IterationPhases& o)
   settling += o.settling;
   takenBack += o.takenBack;
   bounded += o.bounded;
+  activeSetLoops += o.activeSetLoops;
   gained += o.gained;
   promised += o.promised;
   return *this;
@@ -497,6 +498,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
       before = q;
       const SolveReport kept = rep;
       last = step(pb, q, options_.dt, &mode);
+      phases.activeSetLoops += last.activeSetLoops;
       lastIds = mode.activeIds;
       evaluate(pb, q, rep, true);
       if (!last.feasible || !requiredMet(pb, rep)) {
@@ -525,6 +527,7 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
     const double topBefore = top.residual(rep);
     double promise = top.promise(rep) * mode.taskScale;
     last = step(pb, q, options_.dt, &mode);
+    phases.activeSetLoops += last.activeSetLoops;
     lastIds = mode.activeIds;
     const bool approaching = !top.met(rep);
     if (!last.feasible) {

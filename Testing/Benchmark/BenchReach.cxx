@@ -162,7 +162,8 @@ int main(int argc, char** argv)
           const double per = n ? 1.0 / double(n) : 0.0;
           std::printf("      %-9s per query: approach %.1f (%.0f %% cut by the joint-step bound; "
                       "the hand got %.0f %% of the promised decrease), lower levels and "
-                      "constraints %.1f, settling %.1f, taken back %.1f, effort task %.1f\n",
+                      "constraints %.1f, settling %.1f, taken back %.1f, effort task %.1f; "
+                      "%.1f active-set rows entered per reach step\n",
                       reached ? "reached" : "unreached",
                       ph.approach * per,
                       ph.approach ? 100.0 * ph.bounded / ph.approach : 0.0,
@@ -170,7 +171,11 @@ int main(int argc, char** argv)
                       ph.lowerLevels * per,
                       ph.settling * per,
                       ph.takenBack * per,
-                      double(effort) * per);
+                      double(effort) * per,
+                      ph.approach + ph.lowerLevels + ph.settling + ph.takenBack > 0
+                        ? double(ph.activeSetLoops) /
+                            double(ph.approach + ph.lowerLevels + ph.settling + ph.takenBack)
+                        : 0.0);
         }
       }
     }

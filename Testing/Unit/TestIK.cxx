@@ -612,6 +612,8 @@ TEST_CASE("a solve's iteration phases add up to its iterations", "[ik][profile]"
       CHECK(ph.promised > 0);
       if (r.allTasksMet())
         CHECK(ph.gained > 0);
+      if (goal.y() < 0.5)
+        CHECK(ph.activeSetLoops > 0); // a low reach meets joint limits and the balance
       if (goal.y() > 2.5) {
         CHECK(r.reason != StopReason::Converged);
         CHECK(ph.settling == 0); // never met: nothing to settle
