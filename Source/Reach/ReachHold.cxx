@@ -41,13 +41,124 @@ SolverOptions PointQueryOptions::defaultIK()
 }
 
 PointHoldContext::PointHoldContext(const ReachSetup& setup, const HoldOptions& hold)
-  : setup_(&setup), hold_(hold), passive_(setup.model()), loadCase_{
-      setup.contactSegments(),
-      { massAtSite(setup.model(),
-                   setup.model().sites()[static_cast<size_t>(setup.gripSite())].name,
-                   hold.load) }
-    }
+  : setup_(&setup), hold_(hold), passive_(setup.model()),
+    loadCase_{ setup.contactSegments(),
+               { massAtSite(setup.model(),
+                            setup.model().sites()[static_cast<size_t>(setup.gripSite())].name,
+                            hold.load) } },
+    balls_(chainReachBalls(setup))
 {
+  const Model& m = setup.model();
+  Data d(m);
+  forwardKinematics(m, d, setup.startPosture());
+  startVolumes_ = bodyCapsules(m, d);
+  for (int s = 0; s < m.numSegments(); ++s)
+    if (std::none_of(
+          balls_.begin(), balls_.end(), [s](const ReachBall& b) { return b.segment == s; }))
+      moving_.push_back(s);
+}
+
+std::vector<ReachBall> chainReachBalls(const ReachSetup& setup)
+{
+  const Model& m = setup.model();
+  Data d(m);
+  forwardKinematics(m, d, setup.startPosture());
+  const Site& grip = m.sites()[static_cast<size_t>(setup.gripSite())];
+  std::vector<char> inChain(static_cast<size_t>(m.numDofs()), 0);
+  for (int k : setup.activeDofs())
+    inChain[static_cast<size_t>(k)] = 1;
+  const auto segment = [&](int s) -> const Segment& {
+    return m.segments()[static_cast<size_t>(s)];
+  };
+  const auto inboard = [&](int s) -> const Joint& {
+    return m.joints()[static_cast<size_t>(segment(s).joint)];
+  };
+  const auto hasDof = [&](int s, bool slidingOnly) {
+    const Joint& j = inboard(s);
+    for (int k = j.firstDof; k < j.firstDof + j.numDofs; ++k)
+      if (inChain[static_cast<size_t>(k)] &&
+          (!slidingOnly || m.dofs()[static_cast<size_t>(k)].type == DofType::Prismatic))
+        return true;
+    return false;
+  };
+  // The tree path between segments a and b: the segments from a up to their common ancestor
+  // (excluded) and from b up to it; the inboard joints of these are the path's joints.
+  struct Path
+  {
+    std::vector<int> up, down;
+    int common = -1;
+  };
+  const auto path = [&](int a, int b) {
+    Path p;
+    std::vector<int> chainA;
+    for (int s = a; s >= 0; s = segment(s).parent)
+      chainA.push_back(s);
+    int c = b;
+    while (std::find(chainA.begin(), chainA.end(), c) == chainA.end()) {
+      p.down.push_back(c);
+      c = segment(c).parent;
+    }
+    p.common = c;
+    for (int s : chainA) {
+      if (s == c)
+        break;
+      p.up.push_back(s);
+    }
+    return p;
+  };
+  const auto moves = [&](const Path& p) {
+    for (int s : p.up)
+      if (hasDof(s, false))
+        return true;
+    for (int s : p.down)
+      if (hasDof(s, false))
+        return true;
+    return false;
+  };
+  // What the solve keeps in place: the fixed root and the supports (held to 1e-5 m), the
+  // floating pelvis when no base DOF is in the chain, and every segment joined to one of these
+  // by joints without a DOF of the chain. (A strategy rooted elsewhere, a support say, moves
+  // the pelvis through the legs.)
+  std::vector<int> anchors = setup.contactSegments();
+  bool baseMoves = false;
+  for (int k : setup.activeDofs())
+    baseMoves = baseMoves || k < Model::kBaseDofs;
+  if (setup.root().floating() && !baseMoves)
+    anchors.push_back(m.rootSegment());
+  std::vector<int> fixed;
+  for (int s = 0; s < m.numSegments(); ++s)
+    for (int a : anchors)
+      if (!moves(path(a, s))) {
+        fixed.push_back(s);
+        break;
+      }
+  std::vector<ReachBall> out;
+  for (int F : fixed) {
+    const Path p = path(F, grip.segment);
+    // Walk the path, a point in the current segment's frame: each step between two points of
+    // one rigid segment adds their distance (the triangle inequality along the path).
+    double r = 0.0;
+    bool slide = false;
+    Eigen::Vector3d at = Eigen::Vector3d::Zero(); // F's origin, its inboard joint's centre
+    for (int s : p.up) {
+      r += at.norm(); // to this segment's origin, its inboard joint's centre
+      slide = slide || hasDof(s, true);
+      at = inboard(s).offset; // the same point in the parent's frame
+    }
+    for (auto it = p.down.rbegin(); it != p.down.rend(); ++it) {
+      r += (at - inboard(*it).offset).norm(); // to the child's centre, in this frame
+      slide = slide || hasDof(*it, true);
+      at.setZero(); // the child's origin
+    }
+    r += (at - grip.position).norm();
+    ReachBall b;
+    b.segment = F;
+    b.centre = d.pose[static_cast<size_t>(F)].translation();
+    // A support is held to within 1e-5 m (the solve's drift allowance): room for it.
+    b.radius = slide ? std::numeric_limits<double>::infinity() : r + 1e-4;
+    out.push_back(b);
+  }
+  return out;
 }
 
 namespace {
@@ -200,6 +311,20 @@ PointAnswer reachAndHold(IKSolver& solver,
     a.status = PointStatus::BelowFloor;
     return a; // below the floor: unreachable without asking
   }
+  if (query.quickReject) {
+    // Beyond the chain's length from a fixed segment: no posture gets the grip within the
+    // tolerance. The error is at least the distance beyond the ball.
+    double beyond = 0.0;
+    for (const ReachBall& b : ctx.reachBalls())
+      beyond = std::max(beyond, (goal - b.centre).norm() - b.radius);
+    if (beyond > query.tolerance) {
+      // Inside a segment that the chain does not move, as the solve would have found it.
+      a.insideSegment = segmentContaining(ctx.startVolumes(), goal, ctx.movingSegments());
+      a.status = a.insideSegment >= 0 ? PointStatus::InsideBody : PointStatus::NotReached;
+      a.positionError = beyond;
+      return a;
+    }
+  }
   const ReachSetup& setup = ctx.setup();
   const double handTolerance =
     query.handTolerance > 0 ? query.handTolerance * query.tolerance : 0.0;
@@ -291,7 +416,8 @@ HeldPosture holdAt(const ReachSetup& setup,
 {
   const Model& m = setup.model();
   const PointHoldContext context(setup, hold);
-  const PointQueryOptions query;
+  PointQueryOptions query;
+  query.quickReject = false; // a target out of reach still gets its closest posture
   IKSolver solver(m, query.ik);
   Data scratch(m);
   HeldPosture out;

@@ -6,6 +6,7 @@
 #include "Fatigue/Hold.h"
 #include "Fatigue/Simulation.h"
 #include "IK/Strategy.h"
+#include "Kinematics/BodyVolume.h"
 
 #include <functional>
 #include <limits>
@@ -59,6 +60,9 @@ struct PointQueryOptions
   /// tolerance is for single queries); 0: the strategy's.
   double handTolerance = 0.5;
   bool floorBlocks = true; ///< points below the floor (y < 0) are unreachable, no IK asked
+  /// Points outside one of the chain's reach balls (chainReachBalls) by more than `tolerance`
+  /// are not reached, no IK asked: no posture of the chain puts the grip there.
+  bool quickReject = true;
   /// The solver's options per query: a cap of 100 iterations, a stall window of 6, no restarts,
   /// an extrapolated stop at a factor of 2, damping that fades from 0.5 m (defaultIK()).
   SolverOptions ik = defaultIK();
@@ -66,17 +70,34 @@ struct PointQueryOptions
   static SolverOptions defaultIK();
 };
 
+/// A ball that holds every grip position the chain can give (Documentation/Method.md §8,
+/// "Quick rejects"): centred on a point fixed to a segment that the solve keeps in place (one
+/// that no DOF of the chain moves, the fixed root, a support: its inboard joint's centre at
+/// the start posture), of radius the sum
+/// of the distances, each within one rigid segment, between the joint centres on the tree
+/// path from it to the grip site, plus the supports' drift allowance. Infinite when a joint
+/// on the path has a sliding DOF in the chain.
+struct ReachBall
+{
+  int segment = -1; ///< the fixed segment
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = std::numeric_limits<double>::infinity(); ///< m
+};
+/// One ball per segment the solve keeps in place; a grip position outside any of them cannot
+/// be reached.
+std::vector<ReachBall> chainReachBalls(const ReachSetup& setup);
+
 /// The answer at one point: reached or not (and why), the posture, and the hold's fatigue.
 struct PointAnswer
 {
   PointStatus status = PointStatus::NotReached;
   bool reached = false;
-  double positionError = 0.0; ///< m
+  double positionError = 0.0; ///< m; a lower bound when decided by a reach ball (no IK)
   Eigen::VectorXd posture;    ///< the solved (closest) posture; empty when no IK was asked
   double fatigue = std::numeric_limits<double>::quiet_NaN();   ///< max MF after the hold
   double endurance = std::numeric_limits<double>::quiet_NaN(); ///< s, weakest half-joint
   int weakest = -1;                                            ///< its index
-  bool queried = false; ///< false: decided without IK (below the floor)
+  bool queried = false; ///< false: decided without IK (below the floor, outside a reach ball)
   int iterations = 0;   ///< IK iterations its query took (all attempts)
   /// Where the reach solve's iterations went (all its attempts; without the effort task's);
   /// for profiles only, like `seconds`.
@@ -108,12 +129,20 @@ public:
   const HoldOptions& hold() const { return hold_; }
   const PassiveTorques& passive() const { return passive_; }
   const LoadCase& loadCase() const { return loadCase_; }
+  const std::vector<ReachBall>& reachBalls() const { return balls_; }
+  /// The body's volumes at the start posture, and the segments that the chain moves (whose
+  /// volumes are not known before a solve): what a point the reach balls reject may lie in.
+  const std::vector<Capsule>& startVolumes() const { return startVolumes_; }
+  const std::vector<int>& movingSegments() const { return moving_; }
 
 private:
   const ReachSetup* setup_;
   HoldOptions hold_;
   PassiveTorques passive_;
   LoadCase loadCase_;
+  std::vector<ReachBall> balls_;
+  std::vector<Capsule> startVolumes_;
+  std::vector<int> moving_;
 };
 
 /// Reaches `goal` from `seed` (the start posture when empty) and, when reached and a hold is

@@ -1,12 +1,14 @@
 #include "Body/DefaultHuman.h"
 #include "Common/Error.h"
 #include "Kinematics/BodyVolume.h"
+#include "Reach/ReachHold.h"
 #include "Reach/ReachVolume.h"
 
 #include "TestSupport.h"
 
 #include <catch2/catch.hpp>
 
+#include <random>
 #include <set>
 
 using namespace fik;
@@ -133,6 +135,103 @@ TEST_CASE("a two-link arm's reach volume matches the analytic spherical shell", 
     if (r > L1 + L2 + 0.01 || r < L1 - L2 - 0.01)
       CHECK_FALSE(c.reached);
   }
+}
+
+TEST_CASE("a reach ball is the chain's length from its fixed segment", "[reach][reject]")
+{
+  // The two-link arm: the fixed pelvis' origin is the shoulder, the path L1 then L2.
+  const double L1 = 0.3, L2 = 0.2;
+  const Model arm = twoLinkArm(L1, L2);
+  const ReachSetup two(arm, readStrategyString(kArmStrategy, "two-link.json"), "arm", Hand::Right);
+  const std::vector<ReachBall> balls = chainReachBalls(two);
+  REQUIRE(balls.size() == 1); // the upper and fore arms move
+  CHECK(balls[0].segment == arm.findSegment("pelvis"));
+  CHECK((balls[0].centre - Eigen::Vector3d(0, 1, 0)).norm() < 1e-12);
+  CHECK(balls[0].radius == Approx(L1 + L2 + 1e-4).epsilon(1e-12));
+
+  // The human: for postures drawn at random within the chain's limits, the grip stays within
+  // each ball's radius of its fixed segment's origin (wherever that segment then is), and some
+  // posture comes within 15 % of it (the bound is the chain's length, not a loose one).
+  const Model& m = human();
+  for (const char* strategy : { "direct", "crouch", "seated" })
+    for (const char* chain : { "arm", "whole-body" }) {
+      INFO(strategy << " " << chain);
+      const ReachSetup setup(m, loadStrategy(strategy), chain, Hand::Right);
+      const std::vector<ReachBall> b = chainReachBalls(setup);
+      REQUIRE(!b.empty());
+      std::mt19937 rng(7);
+      Data d(m);
+      std::vector<double> farthest(b.size(), 0.0);
+      int outside = 0;
+      for (int sample = 0; sample < 2000; ++sample) {
+        Eigen::VectorXd q = setup.startPosture();
+        for (int k : setup.activeDofs()) {
+          const Dof& dof = m.dofs()[static_cast<size_t>(k)];
+          if (dof.type == DofType::Revolute)
+            q[k] = std::uniform_real_distribution<double>(dof.lower, dof.upper)(rng);
+        }
+        // Straight limbs now and then: the far end of the ranges.
+        if (sample % 4 == 0)
+          for (int k : setup.activeDofs())
+            if (m.dofs()[static_cast<size_t>(k)].type == DofType::Revolute)
+              q[k] = std::min(std::max(0.0, m.dofs()[static_cast<size_t>(k)].lower),
+                              m.dofs()[static_cast<size_t>(k)].upper);
+        forwardKinematics(m, d, q);
+        const Eigen::Vector3d grip = sitePosition(m, d, setup.gripSite());
+        for (size_t i = 0; i < b.size(); ++i) {
+          const double r = (grip - d.pose[static_cast<size_t>(b[i].segment)].translation()).norm();
+          farthest[i] = std::max(farthest[i], r);
+          outside += r > b[i].radius ? 1 : 0;
+        }
+      }
+      CHECK(outside == 0);
+      // The balls' segments are those the solve keeps in place: after solves to goals all
+      // round the body, each still has its origin at the ball's centre, the grip inside.
+      IKSolver solver(m, PointQueryOptions::defaultIK());
+      for (int g = 0; g < 6; ++g) {
+        const Eigen::Vector3d goal(std::uniform_real_distribution<double>(-0.8, 0.9)(rng),
+                                   std::uniform_real_distribution<double>(0.1, 2.0)(rng),
+                                   std::uniform_real_distribution<double>(-0.8, 0.9)(rng));
+        const ReachResult r = reach(solver, setup, goal);
+        forwardKinematics(m, d, r.posture);
+        const Eigen::Vector3d grip = sitePosition(m, d, setup.gripSite());
+        for (const ReachBall& ball : b) {
+          CAPTURE(goal.transpose(), m.segments()[static_cast<size_t>(ball.segment)].name);
+          CHECK((d.pose[static_cast<size_t>(ball.segment)].translation() - ball.centre).norm() <
+                1e-4);
+          CHECK((grip - ball.centre).norm() <= ball.radius);
+        }
+      }
+      // The tightest ball: some posture comes close to its edge.
+      double best = 0.0;
+      for (size_t i = 0; i < b.size(); ++i)
+        best = std::max(best, farthest[i] / b[i].radius);
+      CHECK(best > 0.85);
+    }
+}
+
+TEST_CASE("a corner beyond every posture's reach is not reached, without IK", "[reach][reject]")
+{
+  const Model& m = human();
+  const ReachSetup setup(m, loadStrategy("direct"), "whole-body", Hand::Right);
+  const PointHoldContext ctx(setup, HoldOptions{});
+  IKSolver solver(m, PointQueryOptions::defaultIK());
+  Data scratch(m);
+  const Eigen::Vector3d far(0.0, 3.0, 0.2); // above any grip of a 1.75 m body, feet planted
+  PointQueryOptions query;
+  const PointAnswer rejected = reachAndHold(solver, scratch, ctx, far, Eigen::VectorXd(), query);
+  CHECK(rejected.status == PointStatus::NotReached);
+  CHECK_FALSE(rejected.queried);
+  CHECK(rejected.iterations == 0);
+  CHECK(rejected.posture.size() == 0);
+  query.quickReject = false;
+  const PointAnswer asked = reachAndHold(solver, scratch, ctx, far, Eigen::VectorXd(), query);
+  CHECK(asked.status == PointStatus::NotReached);
+  CHECK(asked.queried);
+  CHECK(asked.iterations > 0);
+  // The bound's error is a lower bound of the closest posture's.
+  CHECK(rejected.positionError <= asked.positionError);
+  CHECK(rejected.positionError > 0.5);
 }
 
 TEST_CASE("octree invariants: tiling, depths, corner labels, one query per corner", "[reach]")

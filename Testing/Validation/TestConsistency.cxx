@@ -2,11 +2,13 @@
 // cold hold of that point gives, and the fatigue simulations converge as the time step shrinks.
 #include "Body/DefaultHuman.h"
 #include "Fatigue/Simulation.h"
+#include "Reach/ReachHold.h"
 #include "Reach/ReachVolume.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 using namespace fik;
@@ -222,4 +224,69 @@ TEST_CASE("reach queries find what a patient solve finds", "[validation][reach]"
   REQUIRE(both + patientOnly > 50);
   // Of the points the patient solve reaches, the queries find at least 90 %.
   CHECK(double(both) >= 0.9 * double(both + patientOnly));
+}
+
+TEST_CASE("the quick reject never rejects a reachable corner (depth 6, whole body)",
+          "[validation][reach][reject]")
+{
+  // Issue 18: a corner outside a reach ball of the chain (chainReachBalls: its length from a
+  // segment the solve keeps in place) is answered "not reached" without IK. Every corner of a
+  // depth-6 whole-body volume solved without the reject is checked: none of those the solver
+  // reaches lies outside a ball, and those the reject takes are all unreached.
+  const Model& m = human();
+  const ReachSetup setup(m, loadStrategy("direct", FATIGUEIK_DATA_DIR), "whole-body", Hand::Right);
+  const std::vector<ReachBall> balls = chainReachBalls(setup);
+  ReachVolumeOptions o;
+  o.maxDepth = 6;
+  o.hold.hold = 0; // reached or not is the question
+  o.query.quickReject = false;
+  const ReachVolume v = buildReachVolume(m, setup, o);
+  long reached = 0, outside = 0, outsideReached = 0;
+  double closest = std::numeric_limits<double>::infinity(); // of a reached corner to an edge
+  for (const ReachCorner& c : v.corners) {
+    double beyond = -std::numeric_limits<double>::infinity();
+    for (const ReachBall& b : balls)
+      beyond = std::max(beyond, (c.position - b.centre).norm() - b.radius);
+    const bool rejected = beyond > o.query.tolerance;
+    outside += rejected ? 1 : 0;
+    if (c.reached) {
+      ++reached;
+      closest = std::min(closest, -beyond);
+      outsideReached += rejected ? 1 : 0;
+    }
+  }
+  CAPTURE(v.corners.size(), reached, outside, closest);
+  CHECK(reached > 10000);
+  CHECK(outside > 100); // it has work to do
+  CHECK(outsideReached == 0);
+  CHECK(closest > 0.0); // every reached corner strictly inside the balls
+
+  // With the reject, the same volume: every corner's answer and every reached corner's
+  // posture, fewer IK queries (depth 4, each shipped strategy, whole body and arm).
+  for (const char* strategy : { "direct", "crouch", "seated" })
+    for (const char* chain : { "whole-body", "arm" }) {
+      const ReachSetup s(m, loadStrategy(strategy, FATIGUEIK_DATA_DIR), chain, Hand::Right);
+      ReachVolumeOptions a;
+      a.maxDepth = 4;
+      a.hold.load = 2.0;
+      a.hold.hold = 60.0;
+      ReachVolumeOptions b = a;
+      b.query.quickReject = false;
+      const ReachVolume with = buildReachVolume(m, s, a), without = buildReachVolume(m, s, b);
+      INFO(strategy << " " << chain << ": " << with.ikQueries << " queries against "
+                    << without.ikQueries);
+      REQUIRE(with.corners.size() == without.corners.size());
+      CHECK(with.ikQueries < without.ikQueries);
+      CHECK(with.volume(LeafStatus::Reachable) == without.volume(LeafStatus::Reachable));
+      int differ = 0;
+      for (size_t i = 0; i < with.corners.size(); ++i) {
+        const ReachCorner &x = with.corners[i], &y = without.corners[i];
+        differ +=
+          x.status != y.status || x.reached != y.reached || x.insideSegment != y.insideSegment ? 1
+                                                                                               : 0;
+        if (x.reached)
+          differ += x.posture != y.posture || x.fatigue != y.fatigue ? 1 : 0;
+      }
+      CHECK(differ == 0);
+    }
 }
