@@ -236,12 +236,17 @@ struct StepReport
 /// --stats). approach + lowerLevels + settling + takenBack = iterations.
 struct IterationPhases
 {
-  int approach = 0;        ///< accepted steps while the highest required level was not met
-  int lowerLevels = 0;     ///< accepted steps with it met but another required task, a hard
-                           ///< constraint (to 1e-9), a support or the balance not yet
-  int settling = 0;        ///< steps of the optional tasks once everything required was met
-  int takenBack = 0;       ///< steps that made the required tasks worse, taken back
-  int bounded = 0;         ///< approach steps cut short by the per-iteration joint-step bound
+  /// steps while the highest required level was not met (accepted, or the last one when it
+  /// was infeasible)
+  int approach = 0;
+  /// accepted steps with it met but another required task, a hard constraint (to 1e-9), a
+  /// support or the balance not yet
+  int lowerLevels = 0;
+  int settling = 0; ///< steps of the optional tasks once everything required was met
+  /// steps that made the required tasks worse, taken back (a settling step taken back at the
+  /// end is in no phase: `iterations` leaves it out, though its rows entered count)
+  int takenBack = 0;
+  int bounded = 0; ///< approach steps cut short by the joint-step bound (or the speed limit)
   long activeSetLoops = 0; ///< over every step (StepReport::activeSetLoops): rows entered
   /// Over the approach steps: the highest required level's decrease of its residual, and what
   /// the linearization promised for it (the tasks' clamped steps times the task scale).

@@ -115,11 +115,15 @@ std::vector<ReachBall> chainReachBalls(const ReachSetup& setup)
         return true;
     return false;
   };
-  // What the solve keeps in place: the fixed root and the supports (held to 1e-5 m), the
-  // floating pelvis when no base DOF is in the chain, and every segment joined to one of these
-  // by joints without a DOF of the chain. (A strategy rooted elsewhere, a support say, moves
-  // the pelvis through the legs.)
-  std::vector<int> anchors = setup.contactSegments();
+  // What the solve keeps in place: the fixed root, the floating pelvis when no base DOF is in
+  // the chain, and every segment joined to one of these by joints without a DOF of the chain
+  // (exactly, to the bit); and the supports, held to 1e-5 m. (A strategy rooted elsewhere, a
+  // support say, moves the pelvis through the legs.) Segments joined to a support only are
+  // left out: the support's drift is measured at its origin, and their centres would move with
+  // its rotation.
+  std::vector<int> anchors;
+  if (!setup.root().floating())
+    anchors.push_back(setup.root().segment);
   bool baseMoves = false;
   for (int k : setup.activeDofs())
     baseMoves = baseMoves || k < Model::kBaseDofs;
@@ -132,11 +136,27 @@ std::vector<ReachBall> chainReachBalls(const ReachSetup& setup)
         fixed.push_back(s);
         break;
       }
-  std::vector<ReachBall> out;
-  for (int F : fixed) {
-    const Path p = path(F, grip.segment);
-    // Walk the path, a point in the current segment's frame: each step between two points of
-    // one rigid segment adds their distance (the triangle inequality along the path).
+  std::vector<char> isFixed(static_cast<size_t>(m.numSegments()), 0);
+  for (int s : fixed)
+    isFixed[static_cast<size_t>(s)] = 1;
+  std::vector<int> held; // the supports not already fixed
+  for (const auto& sp : setup.supportPoses())
+    if (!isFixed[static_cast<size_t>(sp.first)] &&
+        std::find(held.begin(), held.end(), sp.first) == held.end())
+      held.push_back(sp.first);
+  // How far a segment's volume reaches beyond its origin (rigid: from the start posture).
+  std::vector<double> extent(static_cast<size_t>(m.numSegments()), 0.0);
+  for (const Capsule& c : bodyCapsules(m, d)) {
+    const Eigen::Vector3d o = d.pose[static_cast<size_t>(c.segment)].translation();
+    const double half = std::max({ c.radius, c.ua, c.wa, c.ub, c.wb, c.cap });
+    double& e = extent[static_cast<size_t>(c.segment)];
+    e = std::max(e, std::max((c.a - o).norm(), (c.b - o).norm()) + half);
+  }
+  // The length of the tree path from F's origin to the point `to` of segment `last`: each step
+  // between two points of one rigid segment adds their distance (the triangle inequality
+  // along the path). Infinite when a sliding DOF of the chain lies on it.
+  const auto length = [&](int F, int last, const Eigen::Vector3d& to) {
+    const Path p = path(F, last);
     double r = 0.0;
     bool slide = false;
     Eigen::Vector3d at = Eigen::Vector3d::Zero(); // F's origin, its inboard joint's centre
@@ -150,14 +170,26 @@ std::vector<ReachBall> chainReachBalls(const ReachSetup& setup)
       slide = slide || hasDof(*it, true);
       at.setZero(); // the child's origin
     }
-    r += (at - grip.position).norm();
-    ReachBall b;
-    b.segment = F;
-    b.centre = d.pose[static_cast<size_t>(F)].translation();
-    // A support is held to within 1e-5 m (the solve's drift allowance): room for it.
-    b.radius = slide ? std::numeric_limits<double>::infinity() : r + 1e-4;
-    out.push_back(b);
-  }
+    r += (at - to).norm();
+    return slide ? std::numeric_limits<double>::infinity() : r;
+  };
+  std::vector<ReachBall> out;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int F : pass == 0 ? fixed : held) {
+      ReachBall b;
+      b.segment = F;
+      b.centre = d.pose[static_cast<size_t>(F)].translation();
+      // A support is held to within 1e-5 m (the solve's drift allowance): room for it.
+      const double drift = pass == 0 ? 0.0 : 1e-5;
+      b.radius = length(F, grip.segment, grip.position) + drift;
+      b.bodyRadius = 0.0;
+      for (int s = 0; s < m.numSegments(); ++s)
+        if (!isFixed[static_cast<size_t>(s)])
+          b.bodyRadius = std::max(b.bodyRadius,
+                                  length(F, s, Eigen::Vector3d::Zero()) +
+                                    extent[static_cast<size_t>(s)] + drift);
+      out.push_back(b);
+    }
   return out;
 }
 
@@ -311,12 +343,17 @@ PointAnswer reachAndHold(IKSolver& solver,
     a.status = PointStatus::BelowFloor;
     return a; // below the floor: unreachable without asking
   }
-  if (query.quickReject) {
-    // Beyond the chain's length from a fixed segment: no posture gets the grip within the
-    // tolerance. The error is at least the distance beyond the ball.
+  if (query.quickReject && goal.allFinite()) {
+    // Beyond the chain's length from a segment kept in place, and beyond every moving
+    // segment's volume: no posture gets the grip within the tolerance, and the point can only
+    // lie in the body where the body does not move. The error is at least the distance beyond
+    // the ball.
     double beyond = 0.0;
-    for (const ReachBall& b : ctx.reachBalls())
-      beyond = std::max(beyond, (goal - b.centre).norm() - b.radius);
+    for (const ReachBall& b : ctx.reachBalls()) {
+      const double r = (goal - b.centre).norm();
+      if (r > b.bodyRadius)
+        beyond = std::max(beyond, r - b.radius);
+    }
     if (beyond > query.tolerance) {
       // Inside a segment that the chain does not move, as the solve would have found it.
       a.insideSegment = segmentContaining(ctx.startVolumes(), goal, ctx.movingSegments());

@@ -71,17 +71,20 @@ struct PointQueryOptions
 };
 
 /// A ball that holds every grip position the chain can give (Documentation/Method.md §8,
-/// "Quick rejects"): centred on a point fixed to a segment that the solve keeps in place (one
-/// that no DOF of the chain moves, the fixed root, a support: its inboard joint's centre at
-/// the start posture), of radius the sum
+/// "Quick rejects"): centred on a point fixed to a segment that the solve keeps in place (the
+/// fixed root or the unmoving pelvis and the segments joined to them by joints outside the
+/// chain, a support: its inboard joint's centre at the start posture), of radius the sum
 /// of the distances, each within one rigid segment, between the joint centres on the tree
-/// path from it to the grip site, plus the supports' drift allowance. Infinite when a joint
-/// on the path has a sliding DOF in the chain.
+/// path from it to the grip site, plus a support's drift allowance (1e-5 m). Infinite when a
+/// joint on the path has a sliding DOF in the chain.
 struct ReachBall
 {
   int segment = -1; ///< the fixed segment
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double radius = std::numeric_limits<double>::infinity(); ///< m
+  /// m: every volume (Kinematics/BodyVolume.h) of a segment that the chain moves lies within
+  /// this distance of the centre; a point beyond it can lie only in a segment kept in place.
+  double bodyRadius = std::numeric_limits<double>::infinity();
 };
 /// One ball per segment the solve keeps in place; a grip position outside any of them cannot
 /// be reached.
@@ -100,7 +103,7 @@ struct PointAnswer
   bool queried = false; ///< false: decided without IK (below the floor, outside a reach ball)
   int iterations = 0;   ///< IK iterations its query took (all attempts)
   /// Where the reach solve's iterations went (all its attempts; without the effort task's);
-  /// for profiles only, like `seconds`.
+  /// for profiles only, like `seconds` (not written, not carried between MPI ranks).
   IterationPhases phases;
   /// The effort task's steps and its verifying solve's iterations, whether or not its posture
   /// was kept (those of a kept one are also in `iterations`); for profiles only.

@@ -86,6 +86,19 @@ for _sub in ("solve", "hold"):
         INTENDED.append((_sub, "added", _key, "issue 19: RULA/REBA of the posture"))
 for _name in ("RULA", "RULAActionLevel", "REBA", "REBARiskLevel"):
     INTENDED.append((".vtu", "added", _name, "issue 19: RULA/REBA of the held posture"))
+# Session 13 (issue 18): corners beyond the chain's length are answered without IK (the quick
+# rejects): fewer IK queries, and a rejected corner written with --unreachable has no posture
+# (NaN joint angles and position error, as below the floor). No status, no reached corner.
+for _cmd in ("reach", "reach_arm", "reach_adaptive"):
+    INTENDED.append((_cmd + "/ik_queries", "changed", "*", "session 13: quick rejects"))
+    INTENDED.append((_cmd + ".vtu", "changed", "IKQueries", "session 13: quick rejects"))
+    INTENDED.append((_cmd + ".vtu", "changed", "Metadata_json",
+                     "session 13: the metadata's ik_queries (quick rejects)"))
+# The unreached corners of boundary leaves are written too, and --unreachable writes them all.
+for _cmd in ("reach", "reach_arm"):
+    for _name in ("JointAngles_deg", "PositionError_m"):
+        INTENDED.append((_cmd + ".vtu", "changed", _name,
+                         "session 13: a rejected (unreached) corner has no posture"))
 
 
 def run(exe, out):

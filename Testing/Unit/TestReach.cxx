@@ -147,7 +147,52 @@ TEST_CASE("a reach ball is the chain's length from its fixed segment", "[reach][
   REQUIRE(balls.size() == 1); // the upper and fore arms move
   CHECK(balls[0].segment == arm.findSegment("pelvis"));
   CHECK((balls[0].centre - Eigen::Vector3d(0, 1, 0)).norm() < 1e-12);
-  CHECK(balls[0].radius == Approx(L1 + L2 + 1e-4).epsilon(1e-12));
+  CHECK(balls[0].radius == Approx(L1 + L2).epsilon(1e-12));
+
+  // The default man's feet, from the joint centres of the start posture: ankle, knee, hip,
+  // vl5, vt10, sternoclavicular, shoulder, elbow, wrist (each the origin of the segment it
+  // moves; consecutive ones on one segment: the tree below), then the grip.
+  {
+    const Model& m = human();
+    const ReachSetup setup(m, loadStrategy("direct"), "whole-body", Hand::Right);
+    Data d(m);
+    forwardKinematics(m, d, setup.startPosture());
+    const auto centre = [&](const char* segment) {
+      return d.pose[static_cast<size_t>(m.findSegment(segment))].translation();
+    };
+    const auto parent = [&](const char* segment) {
+      return m.segments()[static_cast<size_t>(m.findSegment(segment))].parent;
+    };
+    CHECK(parent("l_foot") == m.findSegment("l_calf"));
+    CHECK(parent("l_calf") == m.findSegment("l_thigh"));
+    CHECK(parent("l_thigh") == m.findSegment("pelvis"));
+    CHECK(parent("abdomen") == m.findSegment("pelvis"));
+    CHECK(parent("thorax") == m.findSegment("abdomen"));
+    CHECK(parent("r_clavicle") == m.findSegment("thorax"));
+    CHECK(parent("r_upperarm") == m.findSegment("r_clavicle"));
+    CHECK(parent("r_forearm") == m.findSegment("r_upperarm"));
+    CHECK(parent("r_hand") == m.findSegment("r_forearm"));
+    const std::vector<Eigen::Vector3d> path = {
+      centre("l_foot"),     centre("l_calf"),
+      centre("l_thigh"),    centre("abdomen"),
+      centre("thorax"),     centre("r_clavicle"),
+      centre("r_upperarm"), centre("r_forearm"),
+      centre("r_hand"),     sitePosition(m, d, setup.gripSite())
+    };
+    double length = 0.0;
+    for (size_t i = 1; i < path.size(); ++i)
+      length += (path[i] - path[i - 1]).norm();
+    bool found = false;
+    for (const ReachBall& b : chainReachBalls(setup))
+      if (b.segment == m.findSegment("l_foot")) {
+        found = true;
+        // The solve's fixed root (the left foot: Strategy.cxx roots a floating pelvis with
+        // supports at the first one), so no drift allowance.
+        CHECK(b.radius == Approx(length).epsilon(1e-12));
+        CHECK((b.centre - centre("l_foot")).norm() < 1e-12);
+      }
+    CHECK(found);
+  }
 
   // The human: for postures drawn at random within the chain's limits, the grip stays within
   // each ball's radius of its fixed segment's origin (wherever that segment then is), and some
@@ -178,10 +223,20 @@ TEST_CASE("a reach ball is the chain's length from its fixed segment", "[reach][
                               m.dofs()[static_cast<size_t>(k)].upper);
         forwardKinematics(m, d, q);
         const Eigen::Vector3d grip = sitePosition(m, d, setup.gripSite());
+        const std::vector<Capsule> volumes = bodyCapsules(m, d);
         for (size_t i = 0; i < b.size(); ++i) {
-          const double r = (grip - d.pose[static_cast<size_t>(b[i].segment)].translation()).norm();
+          const Eigen::Vector3d o = d.pose[static_cast<size_t>(b[i].segment)].translation();
+          const double r = (grip - o).norm();
           farthest[i] = std::max(farthest[i], r);
           outside += r > b[i].radius ? 1 : 0;
+          // The moving segments' volumes stay within bodyRadius.
+          for (const Capsule& c : volumes) {
+            const bool kept = std::any_of(
+              b.begin(), b.end(), [&](const ReachBall& x) { return x.segment == c.segment; });
+            const double half = std::max({ c.radius, c.ua, c.wa, c.ub, c.wb, c.cap });
+            const double far = std::max((c.a - o).norm(), (c.b - o).norm()) + half;
+            outside += !kept && far > b[i].bodyRadius ? 1 : 0;
+          }
         }
       }
       CHECK(outside == 0);
