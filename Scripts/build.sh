@@ -62,14 +62,16 @@ else
   # during the reset gets "bad X server connection" (pvbatch aborted so under ctest -j2).
   (cd "$build" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure -j "$(nproc)")
   # The core and its unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer
-  # (no VTK): any report fails the run.
+  # (no VTK): any report fails the run. The quick reject's depth-6 proof is left out there (7
+  # minutes under the sanitizers; the plain run above has it, and every reach volume test here
+  # runs the reject's code).
   asan=${SANITIZE_BUILD_DIR:-$top/build-sanitize}
   echo "== sanitizer build in $asan"
   cmake -S "$top" -B "$asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFATIGUEIK_BUILD_VTK=OFF \
     -DFATIGUEIK_BUILD_BENCHMARKS=OFF -DFATIGUEIK_BUILD_PYTHON=OFF -DFATIGUEIK_SANITIZE=ON
   cmake --build "$asan" -j "$(nproc)"
   (cd "$asan" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --output-on-failure -j "$(nproc)")
+    ctest --output-on-failure -j "$(nproc)" -E "quick reject never rejects")
   # Fuzzing (libFuzzer, clang, core only): each target for FUZZ_SECONDS from the committed
   # corpus; a crash, a sanitizer report, an unexpected exception, a timeout (5 s) or an
   # out-of-memory (2 GiB) fails the run, and the input is left in
