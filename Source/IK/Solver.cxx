@@ -548,15 +548,16 @@ SolveReport IKSolver::solveOnce(const IKProblem& pb, Eigen::VectorXd& q)
       continue;
     }
     current = next;
+    const double gained = topBefore - top.residual(rep);
     if (approaching) {
       ++phases.approach;
       phases.bounded += last.stepScale < 1.0 ? 1 : 0;
-      phases.gained += topBefore - top.residual(rep);
+      phases.gained += gained;
       phases.promised += promise;
     } else {
       ++phases.lowerLevels;
     }
-    mode.accepted(options_, topBefore - top.residual(rep), promise);
+    mode.accepted(options_, gained, promise);
     if (stall.stalled(rep, current, last.stepNorm, it)) {
       reason = StopReason::Stalled;
       ++it;

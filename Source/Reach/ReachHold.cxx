@@ -86,24 +86,16 @@ std::vector<ReachBall> chainReachBalls(const ReachSetup& setup)
   struct Path
   {
     std::vector<int> up, down;
-    int common = -1;
   };
   const auto path = [&](int a, int b) {
     Path p;
-    std::vector<int> chainA;
-    for (int s = a; s >= 0; s = segment(s).parent)
-      chainA.push_back(s);
     int c = b;
-    while (std::find(chainA.begin(), chainA.end(), c) == chainA.end()) {
+    while (!m.isAncestorOrSelf(c, a)) {
       p.down.push_back(c);
       c = segment(c).parent;
     }
-    p.common = c;
-    for (int s : chainA) {
-      if (s == c)
-        break;
+    for (int s = a; s != c; s = segment(s).parent)
       p.up.push_back(s);
-    }
     return p;
   };
   const auto moves = [&](const Path& p) {
